@@ -1,0 +1,10 @@
+# The asmesh command-line tool: built on the public C API only.
+file(GLOB ASMESH_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(ASMESH_CLI_SOURCES)
+  find_package(CLI11 REQUIRED)
+  find_package(nlohmann_json 3 REQUIRED)
+  add_executable(asmesh_cli ${ASMESH_CLI_SOURCES})
+  set_target_properties(asmesh_cli PROPERTIES OUTPUT_NAME asmesh)
+  target_link_libraries(asmesh_cli PRIVATE asmesh CLI11::CLI11 nlohmann_json::nlohmann_json)
+  install(TARGETS asmesh_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
