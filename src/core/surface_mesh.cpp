@@ -196,6 +196,42 @@ MeshData SurfaceMesh::to_data() const {
   return d;
 }
 
+void SurfaceMesh::set_positions_checked(const double* xyz) {
+  static const char* axis[3] = {"x", "y", "z"};
+  std::vector<Vec3> p(pos_.size());
+  for (std::size_t v = 0; v < pos_.size(); ++v) {
+    for (int c = 0; c < 3; ++c)
+      if (!std::isfinite(xyz[3 * v + c]))
+        fail(ASM_E_INVALID_ARGUMENT, "vertex ", v, " has a non-finite coordinate (", axis[c],
+             " = ", xyz[3 * v + c], ")");
+    p[v] = Vec3(xyz[3 * v], xyz[3 * v + 1], xyz[3 * v + 2]);
+  }
+  p.swap(pos_);
+  try {
+    for (index_t f = 0; f < face_slots(); ++f) {
+      if (face_deleted(f)) continue;
+      const Vec3& p0 = pos_[corner_[3 * f]];
+      const Vec3& p1 = pos_[corner_[3 * f + 1]];
+      const Vec3& p2 = pos_[corner_[3 * f + 2]];
+      const double lmax2 = std::max({(p1 - p0).squaredNorm(), (p2 - p1).squaredNorm(),
+                                     (p0 - p2).squaredNorm()});
+      if (!(face_area_vector(f).norm() > 1e-14 * lmax2))
+        fail(ASM_E_INVALID_MESH, "the new positions make triangle ", f,
+             " degenerate (zero area; vertices ", corner_[3 * f], ", ", corner_[3 * f + 1], ", ",
+             corner_[3 * f + 2], ")");
+    }
+    for (index_t s = 0; s < surface_count_; ++s) {
+      const double vol = volume(s);
+      if (!(vol > 0.0))
+        fail(ASM_E_INVALID_MESH, "the new positions turn surface ", s, " inside out (volume ",
+             vol, ")");
+    }
+  } catch (...) {
+    p.swap(pos_);
+    throw;
+  }
+}
+
 bool SurfaceMesh::is_compact() const {
   return live_vertices_ == vertex_slots() && live_faces_ == face_slots();
 }

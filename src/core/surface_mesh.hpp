@@ -87,6 +87,11 @@ class SurfaceMesh {
   const Vec3& position(index_t v) const { return pos_[v]; }
   void set_position(index_t v, const Vec3& p) { pos_[v] = p; }
   const std::vector<Vec3>& positions() const { return pos_; }
+  /// Replaces every position (xyz interleaved, vertex_slots() of them) after
+  /// checking finiteness, triangle areas and surface volumes; throws
+  /// Error(ASM_E_INVALID_MESH or ASM_E_INVALID_ARGUMENT) and leaves the mesh
+  /// unchanged on failure.
+  void set_positions_checked(const double* xyz);
   std::vector<Vec3>& positions() { return pos_; }
   /// (x1 - x0) x (x2 - x0): twice the area along the outward normal.
   Vec3 face_area_vector(index_t f) const;

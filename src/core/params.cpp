@@ -1,0 +1,70 @@
+#include "core/params.hpp"
+
+#include <cmath>
+
+#include "core/error.hpp"
+
+namespace asmesh {
+
+namespace {
+
+// Defaults are the paper's (Sec. 2, Appendix A.1.1) where it gives them.
+constexpr ParamSpec kSpecs[] = {
+    {ASM_PARAM_ALPHA, "alpha", ASM_PARAM_TYPE_DOUBLE, 0.2, 1e-3, 2.0,
+     "resolution constant alpha of eq. (3)"},
+    {ASM_PARAM_MAX_LENGTH, "max_length", ASM_PARAM_TYPE_DOUBLE, 0.0, 0.0, 1e12,
+     "global length scale L0 of eq. (5); 0 = volume-equivalent radius of each surface"},
+    {ASM_PARAM_EPSILON, "epsilon", ASM_PARAM_TYPE_DOUBLE, 0.05, 1e-6, 1.0,
+     "equilibration parameter epsilon of eq. (11)"},
+    {ASM_PARAM_RELAX_STEP, "relax_step", ASM_PARAM_TYPE_DOUBLE, 0.25, 1e-3, 0.5,
+     "relaxation step of eq. (9), Appendix A.1.1"},
+    {ASM_PARAM_GAP_COEFFICIENT, "gap_coefficient", ASM_PARAM_TYPE_DOUBLE, 0.0, 0.0, 100.0,
+     "c2 of eq. (7); 0 disables the gap length scale"},
+    {ASM_PARAM_MAX_PASSES, "max_passes", ASM_PARAM_TYPE_INT, 100, 1, 1e6,
+     "cap on restructuring passes"},
+    {ASM_PARAM_MAX_THREADS, "max_threads", ASM_PARAM_TYPE_INT, 0, 0, 4096,
+     "cap on OpenMP threads inside a call; 0 = the host's setting"},
+    {ASM_PARAM_MAX_VERTICES, "max_vertices", ASM_PARAM_TYPE_INT, 2e7, 4, 2e8,
+     "cap on the vertex count of any mesh read, created or refined"},
+    {ASM_PARAM_DRACO_BITS, "draco_bits", ASM_PARAM_TYPE_INT, 0, 0, 30,
+     "Draco position quantization bits; 0 = exact (lossless) encoding; else 8..30"},
+    {ASM_PARAM_DRACO_SPEED, "draco_speed", ASM_PARAM_TYPE_INT, 5, 0, 10,
+     "Draco encoder speed: 0 = best compression, 10 = fastest"},
+    {ASM_PARAM_PLY_ASCII, "ply_ascii", ASM_PARAM_TYPE_INT, 0, 0, 1,
+     "1 = write PLY as ASCII, 0 = binary little-endian"},
+};
+
+}  // namespace
+
+const ParamSpec* param_spec(std::int32_t key) {
+  for (const ParamSpec& s : kSpecs)
+    if (s.key == key) return &s;
+  return nullptr;
+}
+
+Params::Params() {
+  for (const ParamSpec& s : kSpecs) v_[static_cast<std::size_t>(s.key)] = s.def;
+}
+
+void Params::set(std::int32_t key, double value, std::int32_t type_used) {
+  const ParamSpec* s = param_spec(key);
+  if (!s) fail(ASM_E_INVALID_ARGUMENT, "unknown parameter key ", key);
+  if (s->type != type_used)
+    fail(ASM_E_INVALID_ARGUMENT, "parameter '", s->name, "' holds ",
+         s->type == ASM_PARAM_TYPE_INT ? "an integer: use asm_params_set_int"
+                                       : "a double: use asm_params_set_double");
+  if (!(value >= s->min && value <= s->max))
+    fail(ASM_E_INVALID_ARGUMENT, "parameter '", s->name, "' = ", value, " is outside its bounds [",
+         s->min, ", ", s->max, "]");
+  if (key == ASM_PARAM_DRACO_BITS && value > 0 && value < 8)
+    fail(ASM_E_INVALID_ARGUMENT, "parameter 'draco_bits' = ", value,
+         " must be 0 (exact) or between 8 and 30");
+  v_[static_cast<std::size_t>(key)] = value;
+}
+
+const Params& default_params() {
+  static const Params p;
+  return p;
+}
+
+}  // namespace asmesh

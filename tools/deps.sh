@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages asmesh needs, if any is missing.
+# Usage: tools/deps.sh            (as root, or with sudo available)
+set -euo pipefail
+pkgs=(build-essential cmake pkg-config libeigen3-dev libomp-dev libdraco-dev
+      libcmocka-dev libgtest-dev libnanoflann-dev libcli11-dev nlohmann-json3-dev
+      python3-matplotlib python3-numpy gfortran clang)
+missing=()
+for p in "${pkgs[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  exit 0
+fi
+echo "asmesh: installing Debian packages: ${missing[*]}"
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
