@@ -1,0 +1,348 @@
+// Local paraboloid fit (Zinchenko, Rother & Davis 1997; Cristini et al. 2001,
+// Sec. 2.3.1 and 4.1.1). See parabolic_fit.hpp for the conventions.
+#include "geometry/parabolic_fit.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace asmesh {
+
+namespace {
+
+using Vec3 = Eigen::Vector3d;
+using Vec2 = Eigen::Vector2d;
+using Mat2 = Eigen::Matrix2d;
+using Vec5 = Eigen::Matrix<double, 5, 1>;
+using Mat5 = Eigen::Matrix<double, 5, 5>;
+
+// Right-handed orthonormal tangent pair (t1, t2) for a unit n, from the axis
+// least aligned with n. Any choice gives the same fit up to rounding: the
+// basis {u^2, uv, v^2, u, v} is closed under rotations about n, so the
+// least-squares surface, its normal and curvatures do not depend on it.
+void tangent_frame(const Vec3& n, Vec3& t1, Vec3& t2) {
+  int k = 0;
+  n.cwiseAbs().minCoeff(&k);
+  const Vec3 axis = Vec3::Unit(k);
+  t1 = (axis - axis.dot(n) * n).normalized();
+  t2 = n.cross(t1);
+}
+
+// Placeholder geometry for a failed fit: finite, oriented like the guess.
+void set_placeholder(FitResult& r, const Vec3& x0, const Vec3& normal_guess) {
+  const double len = normal_guess.allFinite() ? normal_guess.norm() : 0.0;
+  const Vec3 n = len > 0 ? Vec3(normal_guess / len) : Vec3::UnitZ();
+  r.fit = LocalFit{};
+  r.fit.origin = x0.allFinite() ? x0 : Vec3::Zero();
+  r.fit.n = n;
+  tangent_frame(n, r.fit.t1, r.fit.t2);
+  r.normal = n;
+  r.kmin = r.kmax = 0;
+  r.dir_min = r.fit.t1;
+  r.dir_max = r.fit.t2;
+}
+
+// Design row of the height model in scaled local coordinates.
+inline Vec5 design_row(double x, double y) {
+  Vec5 phi;
+  phi << x * x, x * y, y * y, x, y;
+  return phi;
+}
+
+}  // namespace
+
+const char* to_string(FitStatus status) {
+  switch (status) {
+    case FitStatus::kOk:
+      return "ok";
+    case FitStatus::kNotConverged:
+      return "not converged";
+    case FitStatus::kTooFewPoints:
+      return "too few points";
+    case FitStatus::kIllConditioned:
+      return "ill-conditioned";
+    case FitStatus::kInvalidInput:
+      return "invalid input";
+  }
+  return "unknown";
+}
+
+Vec3 LocalFit::to_local(const Vec3& p) const {
+  const Vec3 q = p - origin;
+  return Vec3(q.dot(t1), q.dot(t2), q.dot(n));
+}
+
+Vec3 LocalFit::to_global(double u, double v, double w) const {
+  return origin + u * t1 + v * t2 + w * n;
+}
+
+double fit_height(const LocalFit& f, double u, double v) {
+  return (f.a * u + f.b * v + f.d) * u + (f.c * v + f.e) * v;
+}
+
+Vec3 fit_point(const LocalFit& f, double u, double v) {
+  return f.to_global(u, v, fit_height(f, u, v));
+}
+
+SurfaceCurvature fit_curvature(const LocalFit& f, double u, double v) {
+  // Graph r(u, v) = origin + u t1 + v t2 + w(u, v) n. With the first
+  // fundamental form I = [[1 + wu^2, wu wv], [wu wv, 1 + wv^2]] and the second
+  // II = -Hess(w) / W (sign: positive where the surface bends away from the
+  // normal N = (n - wu t1 - wv t2) / W), the principal curvatures solve
+  // II x = k I x. With I = L L^T this is the symmetric problem
+  // (L^-1 II L^-T) y = k y, x = L^-T y. At a converged node wu, wv ~ 0 and
+  // this reduces to the eigenvalues of -[[2a, b], [b, 2c]].
+  const double wu = 2 * f.a * u + f.b * v + f.d;
+  const double wv = f.b * u + 2 * f.c * v + f.e;
+  const double W = std::sqrt(1 + wu * wu + wv * wv);
+
+  SurfaceCurvature s;
+  s.normal = (f.n - wu * f.t1 - wv * f.t2) / W;
+  const Vec3 ru = f.t1 + wu * f.n;
+  const Vec3 rv = f.t2 + wv * f.n;
+
+  Mat2 second;
+  second << -2 * f.a / W, -f.b / W, -f.b / W, -2 * f.c / W;
+  const double l11 = std::sqrt(1 + wu * wu);
+  const double l21 = wu * wv / l11;
+  const double l22 = std::sqrt(1 + wv * wv - l21 * l21);  // = W / l11 > 0
+  Mat2 linv;
+  linv << 1 / l11, 0, -l21 / (l11 * l22), 1 / l22;
+  const Mat2 sym = linv * second * linv.transpose();
+
+  Eigen::SelfAdjointEigenSolver<Mat2> eig;
+  eig.computeDirect(sym);
+  const Vec2 k = eig.eigenvalues();  // ascending
+  const Mat2 x = linv.transpose() * eig.eigenvectors();
+  s.kmin = k(0);
+  s.kmax = k(1);
+  s.dir_min = (x(0, 0) * ru + x(1, 0) * rv).normalized();
+  s.dir_max = (x(0, 1) * ru + x(1, 1) * rv).normalized();
+  // Deterministic orientation: (dir_min, dir_max, normal) right-handed.
+  if (s.dir_min.cross(s.dir_max).dot(s.normal) < 0) s.dir_max = -s.dir_max;
+  return s;
+}
+
+FitResult fit_paraboloid(const Vec3& x0, const Vec3* pts, int n, const Vec3& normal_guess,
+                         const FitOptions& options, const double* weights) {
+  FitResult r;
+  set_placeholder(r, x0, normal_guess);
+
+  // ---- validate, count usable points, length scale --------------------
+  const double guess_len = normal_guess.allFinite() ? normal_guess.norm() : 0.0;
+  if (!x0.allFinite() || !(guess_len > 0) || n < 0 || (n > 0 && pts == nullptr) ||
+      !(options.max_iterations >= 1)) {
+    r.status = FitStatus::kInvalidInput;
+    return r;
+  }
+  int used = 0;
+  double sum_d2 = 0;
+  for (int j = 0; j < n; ++j) {
+    const double w = weights ? weights[j] : 1.0;
+    if (!std::isfinite(w) || w < 0 || !pts[j].allFinite()) {
+      r.status = FitStatus::kInvalidInput;
+      return r;
+    }
+    if (w > 0) {
+      ++used;
+      sum_d2 += (pts[j] - x0).squaredNorm();
+    }
+  }
+  if (used < 5) {
+    r.status = FitStatus::kTooFewPoints;
+    return r;
+  }
+  // Coordinates are divided by the RMS distance h of the points, so that the
+  // normal matrix and its conditioning test are independent of the mesh
+  // size; the coefficients are scaled back below.
+  const double h = std::sqrt(sum_d2 / used);
+  if (!(h > 0) || !std::isfinite(h)) {
+    r.status = FitStatus::kInvalidInput;
+    return r;
+  }
+  const double inv_h = 1 / h;
+
+  // ---- iterate: fit in frame (t1, t2, nrm), tilt nrm to the fit --------
+  // The normal is parametrised by its tilt tau over the guess's frame,
+  // nrm = normalise(n0 + tau_1 a0 + tau_2 b0), so it always stays on the
+  // guess's side. The ZRD update (nrm <- nrm - d t1 - e t2, the fitted
+  // surface's normal at the node) is a fixed-point map tau <- G(tau) that
+  // contracts by a factor of about (h kappa)^2 / 2; Anderson mixing of depth
+  // one on it cuts the iterations from ~7 to ~3 on coarse meshes.
+  const Vec3 n0 = normal_guess / guess_len;
+  Vec3 a0, b0;
+  tangent_frame(n0, a0, b0);
+  Eigen::Vector2d tau = Eigen::Vector2d::Zero();
+  Eigen::Vector2d prev_res = tau, prev_g = tau;
+  Vec3 nrm = n0, t1, t2;
+  LocalFit fit;
+  fit.origin = x0;
+  bool converged = false;
+  int it = 0;
+  while (it < options.max_iterations) {
+    ++it;
+    tangent_frame(nrm, t1, t2);
+
+    // Weighted normal equations M c = rhs of the scaled design matrix.
+    Mat5 M = Mat5::Zero();
+    Vec5 rhs = Vec5::Zero();
+    for (int j = 0; j < n; ++j) {
+      const double w = weights ? weights[j] : 1.0;
+      if (w <= 0) continue;
+      const Vec3 q = (pts[j] - x0) * inv_h;
+      const Vec5 phi = design_row(q.dot(t1), q.dot(t2));
+      M.noalias() += (w * phi) * phi.transpose();
+      rhs.noalias() += (w * q.dot(nrm)) * phi;
+    }
+    // Column equilibration (unit diagonal) before the solve and the
+    // condition estimate, so that the estimate measures how well the points
+    // determine the surface, not the relative size of the u^2 and u columns.
+    const Vec5 diag = M.diagonal();
+    if (!(diag.minCoeff() > 0)) {
+      r.status = FitStatus::kIllConditioned;
+      r.iterations = it;
+      return r;
+    }
+    const Vec5 s = diag.cwiseSqrt().cwiseInverse();
+    const Mat5 Ms = s.asDiagonal() * M * s.asDiagonal();
+    const Eigen::LDLT<Mat5> ldlt(Ms);
+    const double rcond = ldlt.info() == Eigen::Success && ldlt.isPositive() ? ldlt.rcond() : 0.0;
+    r.rcond = std::isfinite(rcond) ? rcond : 0.0;
+    if (!(r.rcond >= options.min_rcond)) {
+      r.status = FitStatus::kIllConditioned;
+      r.iterations = it;
+      return r;
+    }
+    const Vec5 coef = s.cwiseProduct(ldlt.solve(s.cwiseProduct(rhs)));
+    if (!coef.allFinite()) {
+      r.status = FitStatus::kIllConditioned;
+      r.iterations = it;
+      return r;
+    }
+
+    fit.t1 = t1;
+    fit.t2 = t2;
+    fit.n = nrm;
+    fit.a = coef(0) * inv_h;
+    fit.b = coef(1) * inv_h;
+    fit.c = coef(2) * inv_h;
+    fit.d = coef(3);
+    fit.e = coef(4);
+    if (std::max(std::abs(fit.d), std::abs(fit.e)) < options.slope_tol) {
+      converged = true;
+      break;
+    }
+    // ZRD update: the fitted surface's normal at the node is
+    // (nrm - d t1 - e t2) / W. In tilt coordinates that is G(tau).
+    const Vec3 m = nrm - fit.d * t1 - fit.e * t2;
+    const double m0 = m.dot(n0);
+    if (!(m0 > 0)) break;  // turned away from the guess by 90 degrees or more
+    const Eigen::Vector2d g(m.dot(a0) / m0, m.dot(b0) / m0);
+    const Eigen::Vector2d res = g - tau;
+    Eigen::Vector2d next = g;
+    if (it > 1) {
+      // For a contraction by rho the mixing weight is rho / (rho - 1);
+      // |weight| > 1 means rho > 1/2 or a nonlinear step: plain update.
+      const Eigen::Vector2d dres = res - prev_res;
+      const double dd = dres.squaredNorm();
+      const double weight = dd > 0 ? res.dot(dres) / dd : 0.0;
+      if (std::abs(weight) <= 1) next = g - weight * (g - prev_g);
+    }
+    prev_res = res;
+    prev_g = g;
+    tau = next;
+    nrm = (n0 + tau(0) * a0 + tau(1) * b0).normalized();
+  }
+
+  // ---- geometry of the final fit at the node ---------------------------
+  double sum_w = 0, sum_wr2 = 0;
+  for (int j = 0; j < n; ++j) {
+    const double w = weights ? weights[j] : 1.0;
+    if (w <= 0) continue;
+    const Vec3 q = fit.to_local(pts[j]);
+    const double res = q.z() - fit_height(fit, q.x(), q.y());
+    sum_w += w;
+    sum_wr2 += w * res * res;
+  }
+  r.fit = fit;
+  r.rms_residual = std::sqrt(sum_wr2 / sum_w);
+  static_cast<SurfaceCurvature&>(r) = fit_curvature(fit, 0, 0);
+  r.iterations = it;
+  r.status = converged ? FitStatus::kOk : FitStatus::kNotConverged;
+  return r;
+}
+
+Projection project_onto_fit(const LocalFit& f, const Vec3& p, const ProjectOptions& options) {
+  // Closest point: minimise phi(u, v) = |(u, v, w(u, v)) - q|^2 / 2 over the
+  // parameters, q = p in local coordinates, by Newton from (qu, qv).
+  const Vec3 q = f.to_local(p);
+  const double scale = q.norm();
+  auto height = [&](double u, double v) { return fit_height(f, u, v); };
+  auto objective = [&](double u, double v) {
+    const double dw = height(u, v) - q.z();
+    return 0.5 * ((u - q.x()) * (u - q.x()) + (v - q.y()) * (v - q.y()) + dw * dw);
+  };
+
+  Projection out;
+  double u = q.x(), v = q.y();
+  bool converged = !(scale > 0);  // p at the origin: the origin itself
+  int it = 0;
+  while (!converged && it < options.max_iterations && std::isfinite(u) && std::isfinite(v)) {
+    ++it;
+    const double dw = height(u, v) - q.z();
+    const double wu = 2 * f.a * u + f.b * v + f.d;
+    const double wv = f.b * u + 2 * f.c * v + f.e;
+    const Vec2 g(u - q.x() + dw * wu, v - q.y() + dw * wv);
+    Mat2 H;
+    H << 1 + wu * wu + dw * 2 * f.a, wu * wv + dw * f.b,  //
+        wu * wv + dw * f.b, 1 + wv * wv + dw * 2 * f.c;
+    const double det = H(0, 0) * H(1, 1) - H(0, 1) * H(1, 0);
+    // Not a minimum (beyond a focal point): fall back.
+    if (!(H(0, 0) > 0) || !(det > 0)) break;
+    // Stationary to rounding (g is computed to about eps * scale).
+    if (g.norm() <= options.tol * scale) {
+      converged = true;
+      break;
+    }
+    const Vec2 step = -Vec2(H(1, 1) * g(0) - H(0, 1) * g(1), H(0, 0) * g(1) - H(1, 0) * g(0)) / det;
+    if (step.norm() <= options.tol * scale) {
+      u += step(0);
+      v += step(1);
+      converged = true;
+      break;
+    }
+    // Backtracking (Armijo) keeps far starts from overshooting; the slack of
+    // a few ulps of phi0 lets the last, tiny Newton steps through.
+    const double phi0 = objective(u, v);
+    const double slope = g.dot(step);  // < 0
+    const double slack = 8 * std::numeric_limits<double>::epsilon() * phi0;
+    double t = 1;
+    int halvings = 0;
+    while (objective(u + t * step(0), v + t * step(1)) > phi0 + 1e-4 * t * slope + slack &&
+           halvings < 40) {
+      t *= 0.5;
+      ++halvings;
+    }
+    if (halvings == 40) break;
+    u += t * step(0);
+    v += t * step(1);
+    if (t * step.norm() <= options.tol * scale) converged = true;
+  }
+  out.iterations = it;
+  out.closest = converged && std::isfinite(u) && std::isfinite(v);
+  if (!out.closest) {
+    u = q.x();
+    v = q.y();
+  }
+  out.u = u;
+  out.v = v;
+  out.point = fit_point(f, u, v);
+  const double wu = 2 * f.a * u + f.b * v + f.d;
+  const double wv = f.b * u + 2 * f.c * v + f.e;
+  out.normal = (f.n - wu * f.t1 - wv * f.t2).normalized();
+  return out;
+}
+
+}  // namespace asmesh

@@ -1,0 +1,137 @@
+// Per-vertex paraboloid fits over a SurfaceMesh (see vertex_geometry.hpp).
+#include "geometry/vertex_geometry.hpp"
+
+#include <algorithm>
+#include <exception>
+
+namespace asmesh {
+
+namespace {
+
+// Preference among outcomes: a converged fit, then a finite unconverged
+// one, then the failures.
+int rank(FitStatus s) {
+  switch (s) {
+    case FitStatus::kOk:
+      return 0;
+    case FitStatus::kNotConverged:
+      return 1;
+    default:
+      return 2;
+  }
+}
+
+FitResult placeholder() {
+  // Zero guess: fit_paraboloid returns kInvalidInput with finite defaults.
+  return fit_paraboloid(Vec3::Zero(), nullptr, 0, Vec3::Zero());
+}
+
+}  // namespace
+
+Vec3 area_weighted_normal(const SurfaceMesh& mesh, index_t v) {
+  Vec3 sum = Vec3::Zero();
+  if (mesh.vertex_deleted(v)) return sum;
+  mesh.for_each_outgoing(v,
+                         [&](index_t h) { sum += mesh.face_area_vector(SurfaceMesh::face_of(h)); });
+  return sum;
+}
+
+FitResult fit_vertex(const SurfaceMesh& mesh, index_t v, const GeometryOptions& options,
+                     FitWorkspace& work, int* rings_used) {
+  if (rings_used) *rings_used = 0;
+  if (v < 0 || v >= mesh.vertex_slots() || mesh.vertex_deleted(v)) return placeholder();
+
+  const Vec3& x0 = mesh.position(v);
+  const Vec3 guess = area_weighted_normal(mesh, v);
+  work.ids.clear();
+  work.points.clear();
+  mesh.for_each_outgoing(v, [&](index_t h) {
+    work.ids.push_back(mesh.to(h));
+    work.points.push_back(mesh.position(mesh.to(h)));
+  });
+  const int n1 = static_cast<int>(work.points.size());
+
+  // One ring: the paper's representation (it requires Nc >= 5, A.1.2).
+  FitResult one;
+  const bool tried_one = !options.always_two_rings && n1 >= 5;
+  if (tried_one) {
+    one = fit_paraboloid(x0, work.points.data(), n1, guess, options.fit);
+    if (one.ok()) {
+      if (rings_used) *rings_used = 1;
+      return one;
+    }
+  }
+
+  // First and second rings: more points where the one ring has too few or
+  // does not determine the paraboloid (a conic through the node).
+  for (int i = 0; i < n1; ++i) {
+    mesh.for_each_outgoing(work.ids[i], [&](index_t h) {
+      const index_t w = mesh.to(h);
+      if (w == v || std::find(work.ids.begin(), work.ids.end(), w) != work.ids.end()) return;
+      work.ids.push_back(w);
+      work.points.push_back(mesh.position(w));
+    });
+  }
+  FitResult two = fit_paraboloid(x0, work.points.data(), static_cast<int>(work.points.size()),
+                                 guess, options.fit);
+  if (!tried_one || rank(two.status) < rank(one.status)) {
+    if (rings_used) *rings_used = 2;
+    return two;
+  }
+  if (rings_used) *rings_used = 1;
+  return one;
+}
+
+VertexGeometry compute_vertex_geometry(const SurfaceMesh& mesh, const GeometryOptions& options) {
+  const index_t n = mesh.vertex_slots();
+  VertexGeometry g;
+  g.normal.resize(n);
+  g.kmin.resize(n);
+  g.kmax.resize(n);
+  g.dir_min.resize(n);
+  g.dir_max.resize(n);
+  g.fit.resize(n);
+  g.status.resize(n);
+  g.ok.resize(n);
+  g.rings.resize(n);
+  g.iterations.resize(n);
+
+  // No exception may leave an OpenMP region; the only possible one here is
+  // bad_alloc from a workspace, carried out and rethrown.
+  std::exception_ptr error;
+#pragma omp parallel
+  {
+    FitWorkspace work;
+    try {
+      work.ids.reserve(64);
+      work.points.reserve(64);
+    } catch (...) {
+#pragma omp critical(asmesh_vertex_geometry_error)
+      if (!error) error = std::current_exception();
+    }
+#pragma omp for schedule(static)
+    for (index_t v = 0; v < n; ++v) {
+      try {
+        int rings = 0;
+        const FitResult r = fit_vertex(mesh, v, options, work, &rings);
+        g.normal[v] = r.normal;
+        g.kmin[v] = r.kmin;
+        g.kmax[v] = r.kmax;
+        g.dir_min[v] = r.dir_min;
+        g.dir_max[v] = r.dir_max;
+        g.fit[v] = r.fit;
+        g.status[v] = r.status;
+        g.ok[v] = r.ok() ? 1 : 0;
+        g.rings[v] = static_cast<std::uint8_t>(rings);
+        g.iterations[v] = static_cast<std::uint8_t>(std::min(r.iterations, 255));
+      } catch (...) {
+#pragma omp critical(asmesh_vertex_geometry_error)
+        if (!error) error = std::current_exception();
+      }
+    }
+  }
+  if (error) std::rethrow_exception(error);
+  return g;
+}
+
+}  // namespace asmesh
