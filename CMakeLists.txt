@@ -106,6 +106,7 @@ install(FILES ${PROJECT_BINARY_DIR}/asmesh.pc DESTINATION ${CMAKE_INSTALL_LIBDIR
 if(ASMESH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  add_subdirectory(bindings/julia)
 endif()
 if(ASMESH_BUILD_BENCH AND EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
