@@ -9,6 +9,10 @@ missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
+# Rust: a rustup toolchain in ~/.cargo counts; otherwise Debian's cargo.
+if ! command -v cargo >/dev/null 2>&1 && [ ! -x "$HOME/.cargo/bin/cargo" ]; then
+  missing+=(cargo)
+fi
 if [ ${#missing[@]} -eq 0 ]; then
   exit 0
 fi

@@ -1,0 +1,48 @@
+# fortran.wrapper_coverage: every public wrapper of asmesh.f90 - each
+# type-bound procedure or generic (`procedure :: name =>`, `generic :: name
+# =>`) and each module procedure asmesh_* - is called somewhere in
+# tests/*.f90, so "every wrapper is exercised" cannot silently stop being true.
+# Usage: cmake -DWRAPPERS=asmesh.f90 -DTESTS=tests -P this
+cmake_minimum_required(VERSION 3.25)
+file(READ "${WRAPPERS}" src)
+file(GLOB test_files "${TESTS}/*.f90")
+set(tests "")
+foreach(f ${test_files})
+  file(READ "${f}" t)
+  string(REGEX REPLACE "![^\n]*" "" t "${t}")
+  string(APPEND tests "${t}\n")
+endforeach()
+string(TOLOWER "${tests}" tests)
+
+string(REGEX MATCHALL "\n *(procedure|generic) :: [a-z_0-9]+ =>" bindings "${src}")
+set(names)
+foreach(b ${bindings})
+  string(REGEX REPLACE ".*:: ([a-z_0-9]+) =>" "\\1" n "${b}")
+  list(APPEND names "%${n}")
+endforeach()
+string(REGEX MATCHALL "\n *(function|subroutine) asmesh_[a-z_0-9]+\\(" procs "${src}")
+foreach(p ${procs})
+  string(REGEX REPLACE ".*(asmesh_[a-z_0-9]+)\\($" "\\1" n "${p}")
+  list(APPEND names "${n}")
+endforeach()
+list(REMOVE_DUPLICATES names)
+list(LENGTH names n_names)
+if(n_names LESS 30)
+  message(FATAL_ERROR "found only ${n_names} wrappers in ${WRAPPERS}: parser broken?")
+endif()
+
+set(missing)
+foreach(n ${names})
+  string(REGEX MATCH "${n}[ ]*\\(" hit "${tests}")
+  if(NOT hit)
+    list(APPEND missing ${n})
+  endif()
+endforeach()
+# Assignment is a generic too: check that the tests assign handles.
+if(NOT tests MATCHES "\n *[a-z_0-9%()]+ = [a-z_0-9%()]+\n")
+  list(APPEND missing "assignment(=)")
+endif()
+if(missing)
+  message(FATAL_ERROR "wrappers not called by any test in ${TESTS}: ${missing}")
+endif()
+message(STATUS "OK: all ${n_names} wrappers are called by the tests")
