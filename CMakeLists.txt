@@ -86,8 +86,7 @@ add_subdirectory(tools/asmesh)
 # ----------------------------------------------------------------- install ---
 include(CMakePackageConfigHelpers)
 install(TARGETS asmesh EXPORT asmeshTargets
-        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(FILES include/asmesh/asmesh.h ${PROJECT_BINARY_DIR}/include/asmesh/asmesh_version.h
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/asmesh)
 install(EXPORT asmeshTargets NAMESPACE asmesh::
@@ -99,6 +98,9 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/asmeshConfigVersion.cmake
   COMPATIBILITY SameMajorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/asmeshConfig.cmake ${PROJECT_BINARY_DIR}/asmeshConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/asmesh)
+# The .pc file is relocatable: prefix relative to its own directory.
+file(RELATIVE_PATH ASMESH_PC_TO_PREFIX "/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/")
+string(REGEX REPLACE "/$" "" ASMESH_PC_TO_PREFIX "${ASMESH_PC_TO_PREFIX}")
 configure_file(cmake/asmesh.pc.in ${PROJECT_BINARY_DIR}/asmesh.pc @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/asmesh.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 

@@ -200,7 +200,9 @@ typedef struct asm_mesh asm_mesh;
  * zero area, no duplicate triangle, every edge shared by exactly two
  * triangles with opposite orientation, every vertex star a single fan, and a
  * positive enclosed volume for every surface. The first violation fails with
- * ASM_E_INVALID_MESH and a message naming the element. Arrays are copied.
+ * ASM_E_INVALID_MESH and a message naming the element (NULL arrays give
+ * ASM_E_INVALID_ARGUMENT, counts over the node cap ASM_E_LIMIT). Arrays are
+ * copied.
  */
 ASM_API asm_status asm_mesh_create(asm_mesh **out, const double *xyz,
                                    size_t n_vertices, const int32_t *triangles,
@@ -246,8 +248,9 @@ ASM_API void asm_mesh_destroy(asm_mesh *mesh);
 ASM_API asm_status asm_mesh_clone(asm_mesh **out, const asm_mesh *mesh);
 
 /** Merges the surfaces of b into a copy of a (several drops in one mesh).
- *  Fields present in both with the same components are kept, others dropped
- *  (a message is logged at ASM_LOG_WARNING). */
+ *  Fields present in both with the same components are kept (with a's
+ *  flags), others dropped (each logged at ASM_LOG_WARNING); on a metadata key
+ *  present in both, a's value wins. */
 ASM_API asm_status asm_mesh_merge(asm_mesh **out, const asm_mesh *a,
                                   const asm_mesh *b);
 

@@ -126,20 +126,30 @@ ASM_API asm_status asm_mesh_merge(asm_mesh** out, const asm_mesh* a, const asm_m
     const auto offset = static_cast<int32_t>(da.vertex_count());
     da.xyz.insert(da.xyz.end(), db.xyz.begin(), db.xyz.end());
     for (int32_t i : db.tri) da.tri.push_back(i + offset);
+    // Fields present in both with the same components are kept (a's flags);
+    // every other field is dropped with a warning.
     std::vector<asmesh::FieldData> kept;
     for (asmesh::FieldData& f : da.fields) {
-      const asmesh::FieldData* g = b->mesh.find_field(f.name);
+      const asmesh::FieldData* g = nullptr;
+      for (const asmesh::FieldData& x : db.fields)
+        if (x.name == f.name) g = &x;
       if (g && g->components == f.components) {
-        const asmesh::FieldData* gd = nullptr;
-        for (const asmesh::FieldData& x : db.fields)
-          if (x.name == f.name) gd = &x;
-        f.values.insert(f.values.end(), gd->values.begin(), gd->values.end());
+        f.values.insert(f.values.end(), g->values.begin(), g->values.end());
         kept.push_back(std::move(f));
+      } else if (g) {
+        asmesh::log_message(ASM_LOG_WARNING,
+                            "asm_mesh_merge: field '" + f.name + "' has " +
+                                std::to_string(f.components) + " components in a but " +
+                                std::to_string(g->components) + " in b: dropped");
       } else {
-        asmesh::log_message(ASM_LOG_WARNING, "asm_mesh_merge: field '" + f.name +
-                                                 "' is not in both meshes: dropped");
+        asmesh::log_message(ASM_LOG_WARNING,
+                            "asm_mesh_merge: field '" + f.name + "' is only in a: dropped");
       }
     }
+    for (const asmesh::FieldData& g : db.fields)
+      if (!a->mesh.find_field(g.name))
+        asmesh::log_message(ASM_LOG_WARNING,
+                            "asm_mesh_merge: field '" + g.name + "' is only in b: dropped");
     da.fields = std::move(kept);
     for (const auto& kv : db.metadata) da.metadata.emplace(kv.first, kv.second);
     const size_t cap = static_cast<size_t>(asmesh::default_params().get_int(ASM_PARAM_MAX_VERTICES));

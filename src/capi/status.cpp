@@ -14,8 +14,11 @@ namespace asmesh::capi {
 
 asm_status set_error(const char* function, asm_status status, const std::string& message) {
   try {
-    t_last_error = std::string(function) + ": " + message;
-    log_message(ASM_LOG_DEBUG, t_last_error);
+    std::string text = std::string(function) + ": " + message;
+    // Log first: a callback that calls into asmesh must not leave its own
+    // error in place of this one.
+    log_message(ASM_LOG_DEBUG, text);
+    t_last_error = std::move(text);
   } catch (...) {
     // Out of memory while recording the message: keep the status.
   }

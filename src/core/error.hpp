@@ -4,6 +4,7 @@
 // thread-local last-error text; nothing else ever crosses the ABI.
 #pragma once
 
+#include <charconv>
 #include <cstdint>
 #include <sstream>
 #include <stdexcept>
@@ -25,10 +26,22 @@ class Error : public std::runtime_error {
 };
 
 namespace detail {
+inline void put(std::ostringstream& os, double x) {
+  // Shortest text that reads back as the same double (1e-06, not
+  // 9.9999999999999995e-07).
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x);
+  os.write(buf, r.ptr - buf);
+}
+inline void put(std::ostringstream& os, float x) { put(os, static_cast<double>(x)); }
+template <class T>
+void put(std::ostringstream& os, const T& x) {
+  os << x;
+}
 inline void append(std::ostringstream&) {}
 template <class T, class... Rest>
 void append(std::ostringstream& os, T&& first, Rest&&... rest) {
-  os << std::forward<T>(first);
+  put(os, first);
   append(os, std::forward<Rest>(rest)...);
 }
 }  // namespace detail
@@ -37,7 +50,6 @@ void append(std::ostringstream& os, T&& first, Rest&&... rest) {
 template <class... Parts>
 [[noreturn]] void fail(asm_status status, Parts&&... parts) {
   std::ostringstream os;
-  os.precision(17);
   detail::append(os, std::forward<Parts>(parts)...);
   throw Error(status, os.str());
 }
