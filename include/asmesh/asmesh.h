@@ -134,7 +134,7 @@ typedef struct asm_params asm_params;
 #define ASM_PARAM_MAX_PASSES 6       /**< int, restructuring pass cap; 100 */
 #define ASM_PARAM_MAX_THREADS 7      /**< int, OpenMP thread cap; 0 = host's */
 #define ASM_PARAM_MAX_VERTICES 8     /**< int, node cap for any mesh; 2e7 */
-#define ASM_PARAM_DRACO_BITS 9       /**< int, Draco quantization; 0 = exact */
+#define ASM_PARAM_DRACO_BITS 9       /**< int, Draco quantization 8..24; 0 = exact */
 #define ASM_PARAM_DRACO_SPEED 10     /**< int, Draco speed 0 (best) .. 10; 5 */
 #define ASM_PARAM_PLY_ASCII 11       /**< int, 1 = write ASCII PLY; 0 */
 #define ASM_PARAM_COUNT_ 12          /**< one past the last key (internal) */
@@ -387,7 +387,7 @@ ASM_API asm_status asm_mesh_read(asm_mesh **out, const char *path,
  * Writes a mesh. OBJ/OFF hold geometry only; PLY and VTP also hold every
  * field (VTP as point data, with the surface ids); Draco holds every field
  * and the metadata. Draco: ASM_PARAM_DRACO_BITS = 0 writes exactly (bit for
- * bit, vertex and triangle order kept); 8..30 quantizes positions to that
+ * bit, vertex and triangle order kept); 8..24 quantizes positions to that
  * many bits and compresses with edgebreaker (vertex order is restored on
  * reading; triangle order is not kept).
  */

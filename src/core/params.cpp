@@ -26,8 +26,8 @@ constexpr ParamSpec kSpecs[] = {
      "cap on OpenMP threads inside a call; 0 = the host's setting"},
     {ASM_PARAM_MAX_VERTICES, "max_vertices", ASM_PARAM_TYPE_INT, 2e7, 4, 2e8,
      "cap on the vertex count of any mesh read, created or refined"},
-    {ASM_PARAM_DRACO_BITS, "draco_bits", ASM_PARAM_TYPE_INT, 0, 0, 30,
-     "Draco position quantization bits; 0 = exact (lossless) encoding; else 8..30"},
+    {ASM_PARAM_DRACO_BITS, "draco_bits", ASM_PARAM_TYPE_INT, 0, 0, 24,
+     "Draco position quantization bits; 0 = exact (lossless) encoding; else 8..24"},
     {ASM_PARAM_DRACO_SPEED, "draco_speed", ASM_PARAM_TYPE_INT, 5, 0, 10,
      "Draco encoder speed: 0 = best compression, 10 = fastest"},
     {ASM_PARAM_PLY_ASCII, "ply_ascii", ASM_PARAM_TYPE_INT, 0, 0, 1,
@@ -58,7 +58,7 @@ void Params::set(std::int32_t key, double value, std::int32_t type_used) {
          s->min, ", ", s->max, "]");
   if (key == ASM_PARAM_DRACO_BITS && value > 0 && value < 8)
     fail(ASM_E_INVALID_ARGUMENT, "parameter 'draco_bits' = ", value,
-         " must be 0 (exact) or between 8 and 30");
+         " must be 0 (exact) or between 8 and 24");
   v_[static_cast<std::size_t>(key)] = value;
 }
 

@@ -246,9 +246,9 @@ static void test_out_of_bounds_and_nan(void **state) {
                   "'ply_ascii'", "[0, 1]");
   TU_EXPECT_ERROR(asm_params_set_int(p, ASM_PARAM_DRACO_SPEED, 11), ASM_E_INVALID_ARGUMENT,
                   "'draco_speed'", "[0, 10]");
-  TU_EXPECT_ERROR(asm_params_set_int(p, ASM_PARAM_DRACO_BITS, 31), ASM_E_INVALID_ARGUMENT,
-                  "'draco_bits'", "30");
-  /* draco_bits 1..7 are inside [0, 30] but not allowed (0 or 8..30). */
+  TU_EXPECT_ERROR(asm_params_set_int(p, ASM_PARAM_DRACO_BITS, 25), ASM_E_INVALID_ARGUMENT,
+                  "'draco_bits'", "24");
+  /* draco_bits 1..7 are inside [0, 24] but not allowed (0 or 8..24). */
   TU_EXPECT_ERROR(asm_params_set_int(p, ASM_PARAM_DRACO_BITS, 5), ASM_E_INVALID_ARGUMENT,
                   "draco_bits", "8");
   TU_EXPECT_ERROR(asm_params_set_int(p, ASM_PARAM_DRACO_BITS, 7), ASM_E_INVALID_ARGUMENT,
