@@ -112,7 +112,7 @@ static void test_bounds(void **state) {
   TU_OK(asm_params_bounds(&lo, &hi, ASM_PARAM_PLY_ASCII));
   assert_true(lo == 0.0 && hi == 1.0);
   TU_OK(asm_params_bounds(&lo, &hi, ASM_PARAM_DRACO_BITS));
-  assert_true(lo == 0.0 && hi == 30.0);
+  assert_true(lo == 0.0 && hi == 24.0);
   TU_OK(asm_params_bounds(&lo, &hi, ASM_PARAM_DRACO_SPEED));
   assert_true(lo == 0.0 && hi == 10.0);
   for (i = 0; i < N_UNKNOWN; ++i) {

@@ -4,7 +4,10 @@ if(ASMESH_CLI_SOURCES)
   find_package(CLI11 REQUIRED)
   find_package(nlohmann_json 3 REQUIRED)
   add_executable(asmesh_cli ${ASMESH_CLI_SOURCES})
-  set_target_properties(asmesh_cli PROPERTIES OUTPUT_NAME asmesh)
+  # Installed, the tool finds the installed library by itself ($ORIGIN/../lib).
+  file(RELATIVE_PATH _asmesh_bin_to_lib ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR})
+  set_target_properties(asmesh_cli PROPERTIES OUTPUT_NAME asmesh
+                        INSTALL_RPATH "$ORIGIN/${_asmesh_bin_to_lib}")
   target_link_libraries(asmesh_cli PRIVATE asmesh CLI11::CLI11 nlohmann_json::nlohmann_json)
   install(TARGETS asmesh_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

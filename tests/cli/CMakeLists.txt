@@ -1,0 +1,19 @@
+# cli.*: the asmesh command-line tool, driven by cli_test.sh (bash + the built
+# tool; python3 to parse JSON; /usr/bin/python3 with matplotlib for plot_mesh).
+# One CTest test per case of the driver.
+set(_driver ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh)
+set(ASMESH_CLI_CASES
+  version help
+  info_sphere info_levels info_transform info_text info_topology
+  shape_particle shape_bumpy shape_ellipsoid shape_usage
+  convert_roundtrip convert_draco_exact convert_quantized convert_ascii convert_fields
+  plot_mesh
+  error_missing_file error_truncated error_bad_extension error_bad_subdivisions
+  error_nonmanifold error_usage error_unwritable error_output_options)
+foreach(case ${ASMESH_CLI_CASES})
+  add_test(NAME cli.${case} COMMAND bash ${_driver} ${case} $<TARGET_FILE:asmesh_cli>)
+endforeach()
+list(TRANSFORM ASMESH_CLI_CASES PREPEND cli. OUTPUT_VARIABLE _tests)
+set_tests_properties(${_tests} PROPERTIES
+  ENVIRONMENT "ASMESH_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp" TIMEOUT 120)
+set_tests_properties(cli.plot_mesh PROPERTIES SKIP_RETURN_CODE 77)
