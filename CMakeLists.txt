@@ -34,6 +34,11 @@ add_compile_options("$<$<COMPILE_LANGUAGE:C,CXX>:${ASMESH_WARNINGS}>")
 if(ASMESH_SANITIZE)
   add_compile_options(-fsanitize=${ASMESH_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${ASMESH_SANITIZE})
+  # GCC 12 reports false -Wmaybe-uninitialized inside Eigen's AVX-512 code in
+  # instrumented builds; the warning stays on in normal builds.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Wno-maybe-uninitialized>)
+  endif()
 endif()
 
 configure_file(include/asmesh/asmesh_version.h.in
