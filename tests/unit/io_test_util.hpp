@@ -96,8 +96,12 @@ inline MeshData uv_sphere(int n_lat, int n_lon, double radius = 1,
   return m;
 }
 
+// A per-test file name: CTest runs the cases of one executable as parallel
+// processes, so two tests must never share a temporary file.
 inline std::string tmp_path(const std::string& name) {
-  return std::string(ASMESH_TEST_TMP) + "/" + name;
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::string prefix = info ? std::string(info->test_suite_name()) + "." + info->name() + "." : "";
+  return std::string(ASMESH_TEST_TMP) + "/" + prefix + name;
 }
 
 inline std::string data_path(const std::string& name) {
