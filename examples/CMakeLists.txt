@@ -20,3 +20,9 @@ if(ASMESH_BUILD_TESTS)
   set_tests_properties(example.hello example.particle PROPERTIES
                        ENVIRONMENT "ASMESH_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp")
 endif()
+if(ASMESH_BUILD_TESTS)
+  add_test(NAME example.readme
+           COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/README.md
+                   -DHELLO=${CMAKE_CURRENT_SOURCE_DIR}/hello.c
+                   -P ${PROJECT_SOURCE_DIR}/tests/cli/readme_sync.cmake)
+endif()
