@@ -1,0 +1,135 @@
+#include "remesh/frozen_surface.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.hpp"
+
+namespace asmesh {
+
+namespace {
+
+// Barycentric coordinates of the projection of p onto the plane of (a, b, c).
+Vec3 barycentric(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 n = (b - a).cross(c - a);
+  const double nn = n.squaredNorm();
+  if (!(nn > 0)) return Vec3(1.0 / 3, 1.0 / 3, 1.0 / 3);
+  const double wa = (c - b).cross(p - b).dot(n) / nn;
+  const double wb = (a - c).cross(p - c).dot(n) / nn;
+  return Vec3(wa, wb, 1.0 - wa - wb);
+}
+
+}  // namespace
+
+FrozenSurface::FrozenSurface(const SurfaceMesh& mesh, const GeometryOptions& options)
+    : mesh_(mesh), geo_(compute_vertex_geometry(mesh_, options)) {
+  const index_t n = mesh_.vertex_slots();
+  kappa_.resize(n);
+  for (index_t v = 0; v < n; ++v) {
+    if (mesh_.vertex_deleted(v)) continue;
+    const FitStatus s = geo_.status[v];
+    if (s != FitStatus::kOk && s != FitStatus::kNotConverged)
+      fail(ASM_E_INVALID_MESH, "the local surface fit at vertex ", v, " failed (", to_string(s),
+           "; valence ", mesh_.valence(v),
+           "): its neighbours do not determine a smooth surface there (degenerate or folded)");
+    kappa_[v] = std::max(std::abs(geo_.kmin[v]), std::abs(geo_.kmax[v]));
+  }
+  rho0_.assign(n, 0.0);
+}
+
+void FrozenSurface::best_face_around(index_t v, const Vec3& p, SurfaceLocation& best,
+                                     double& score) const {
+  mesh_.for_each_outgoing(v, [&](index_t h) {
+    const index_t f = SurfaceMesh::face_of(h);
+    const Vec3 b = barycentric(p, mesh_.position(mesh_.corner(f, 0)),
+                               mesh_.position(mesh_.corner(f, 1)),
+                               mesh_.position(mesh_.corner(f, 2)));
+    const double s = b.minCoeff();
+    if (s > score) {
+      score = s;
+      best.face = f;
+      best.bary = b;
+    }
+  });
+}
+
+SurfaceLocation FrozenSurface::locate(const Vec3& p, index_t hint) const {
+  index_t v = (hint >= 0 && hint < size() && !mesh_.vertex_deleted(hint)) ? hint : 0;
+  while (mesh_.vertex_deleted(v)) ++v;
+  double best = (mesh_.position(v) - p).squaredNorm();
+  // Greedy descent of the distance; each step strictly decreases it, so it
+  // ends (the cap only guards against NaN input).
+  for (index_t step = 0; step < size(); ++step) {
+    index_t next = v;
+    mesh_.for_each_outgoing(v, [&](index_t h) {
+      const index_t w = mesh_.to(h);
+      const double d = (mesh_.position(w) - p).squaredNorm();
+      if (d < best) {
+        best = d;
+        next = w;
+      }
+    });
+    if (next == v) break;
+    v = next;
+  }
+  SurfaceLocation loc;
+  loc.vertex = v;
+  double score = -1e300;
+  best_face_around(v, p, loc, score);
+  if (score < -1e-9) {
+    // p projects outside the star of its nearest vertex (non-Delaunay input):
+    // try the stars of its neighbours too.
+    mesh_.for_each_outgoing(v, [&](index_t h) { best_face_around(mesh_.to(h), p, loc, score); });
+  }
+  // Clamp to the triangle (points slightly outside get its nearest edge).
+  Vec3 b = loc.bary.cwiseMax(0.0);
+  const double s = b.sum();
+  loc.bary = s > 0 ? Vec3(b / s) : Vec3(1.0 / 3, 1.0 / 3, 1.0 / 3);
+  return loc;
+}
+
+SurfacePoint FrozenSurface::project(const Vec3& p, index_t hint) const {
+  SurfacePoint out;
+  SurfaceLocation loc = locate(p, hint);
+  // Two rounds: the second locates the blended point itself, so the weights
+  // belong to the triangle under the surface point rather than under p.
+  for (int round = 0; round < 2; ++round) {
+    Vec3 q = Vec3::Zero(), n = Vec3::Zero();
+    for (int k = 0; k < 3; ++k) {
+      const index_t v = mesh_.corner(loc.face, k);
+      const Projection pr = project_onto_fit(geo_.fit[v], p);
+      q += loc.bary[k] * pr.point;
+      n += loc.bary[k] * pr.normal;
+    }
+    out.point = q;
+    out.normal = n.normalized();
+    if (round == 0) {
+      // Re-blend only if q lies over another triangle than p.
+      const SurfaceLocation again = locate(q, loc.vertex);
+      if (again.face == loc.face) {
+        loc = again;
+        break;
+      }
+      loc = again;
+    }
+  }
+  out.loc = loc;
+  for (int k = 0; k < 3; ++k) {
+    const index_t v = mesh_.corner(loc.face, k);
+    out.rho0 += loc.bary[k] * rho0_[v];
+    out.kappa += loc.bary[k] * kappa_[v];
+  }
+  return out;
+}
+
+double FrozenSurface::interpolate(const std::vector<double>& values, int components, int c,
+                                  const SurfaceLocation& loc) const {
+  double s = 0;
+  for (int k = 0; k < 3; ++k) {
+    const std::size_t v = static_cast<std::size_t>(mesh_.corner(loc.face, k));
+    s += loc.bary[k] * values[v * static_cast<std::size_t>(components) + static_cast<std::size_t>(c)];
+  }
+  return s;
+}
+
+}  // namespace asmesh

@@ -1,0 +1,82 @@
+// The frozen surface: the representation of the configuration being
+// restructured, fixed at the start of one restructuring call
+// (ARCHITECTURE.md, "freeze the representation").
+//
+// It is a copy of the input mesh (positions, connectivity, fields) plus the
+// local parabolic fit at every node (Sec. 2.3.1; geometry/vertex_geometry.hpp).
+// Every query answers for the smooth surface, never for the polyhedron:
+// project() blends the projections of p onto the fits of the three vertices
+// of the frozen triangle that contains p, with p's barycentric coordinates
+// as weights. The blend is C0 across triangles and reproduces each fit at its
+// own node, so nodes that move over the surface (relaxation, eq. 9) or are
+// created on it (addition, Fig. 10) stay on the input's smooth surface and
+// do not inherit its chordal error.
+//
+// Queries are walks from a hint (a frozen vertex near p, e.g. the one the
+// node was last found at), so they cost O(1) per node when nodes move a
+// little between queries. All queries are const and thread-safe.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <vector>
+
+#include "core/surface_mesh.hpp"
+#include "geometry/vertex_geometry.hpp"
+
+namespace asmesh {
+
+/// Where a point lies on the frozen mesh.
+struct SurfaceLocation {
+  index_t face = kInvalid;        ///< frozen triangle
+  Vec3 bary = Vec3::Zero();       ///< barycentric weights (>= 0, sum 1) of its corners 0, 1, 2
+  index_t vertex = kInvalid;      ///< nearest frozen vertex (the next hint)
+};
+
+/// A point of the smooth surface with what is interpolated there.
+struct SurfacePoint {
+  Vec3 point = Vec3::Zero();
+  Vec3 normal = Vec3::UnitZ();    ///< unit, outward (blend of the fits' normals)
+  SurfaceLocation loc;
+  double rho0 = 0;                ///< optimal node density, eq. (14), interpolated
+  double kappa = 0;               ///< max |principal curvature|, interpolated
+};
+
+class FrozenSurface {
+ public:
+  /// Copies `mesh` (which must be compact) and fits every node. Throws
+  /// Error(ASM_E_INVALID_MESH) naming the first node whose fit fails.
+  explicit FrozenSurface(const SurfaceMesh& mesh, const GeometryOptions& options = {});
+
+  const SurfaceMesh& mesh() const { return mesh_; }
+  const VertexGeometry& geometry() const { return geo_; }
+  index_t size() const { return mesh_.vertex_slots(); }
+
+  /// Per-frozen-node optimal density rho0 (eq. 14); interpolated by project().
+  void set_density(std::vector<double> rho0) { rho0_ = std::move(rho0); }
+  const std::vector<double>& density() const { return rho0_; }
+  /// max(|kmin|, |kmax|) at frozen node v.
+  double kappa(index_t v) const { return kappa_[v]; }
+
+  /// Greedy walk from `hint` to the frozen vertex nearest p, then the incident
+  /// triangle (or, if p falls outside all of them, one of the next ring) whose
+  /// plane holds p's projection with the best barycentric coordinates.
+  SurfaceLocation locate(const Vec3& p, index_t hint) const;
+
+  /// The point of the smooth surface near p (see the header comment).
+  SurfacePoint project(const Vec3& p, index_t hint) const;
+
+  /// Barycentric interpolation of component c of a frozen vertex field
+  /// (values[v * components + c]) at a location.
+  double interpolate(const std::vector<double>& values, int components, int c,
+                     const SurfaceLocation& loc) const;
+
+ private:
+  void best_face_around(index_t v, const Vec3& p, SurfaceLocation& best, double& score) const;
+
+  SurfaceMesh mesh_;
+  VertexGeometry geo_;
+  std::vector<double> rho0_;
+  std::vector<double> kappa_;
+};
+
+}  // namespace asmesh

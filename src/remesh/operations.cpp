@@ -1,0 +1,202 @@
+#include "remesh/operations.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "remesh/polygon_triangulations.hpp"
+
+namespace asmesh {
+
+namespace {
+
+// The local region S_loc: seeds and all their first and second neighbours (A.1.2).
+void region_of(const SurfaceMesh& mesh, OperationScratch& s) {
+  s.region.clear();
+  collect_rings(mesh, s.seeds, 2, s.region, s.marks);
+}
+
+double star_a0(const SurfaceMesh& mesh, const Targets& t, index_t v) {
+  double a = 0;
+  mesh.for_each_outgoing(v, [&](index_t h) { a += t.A0[SurfaceMesh::face_of(h)]; });
+  return a;
+}
+
+double star_area(const SurfaceMesh& mesh, index_t v) {
+  double a = 0;
+  mesh.for_each_outgoing(v, [&](index_t h) { a += mesh.face_area(SurfaceMesh::face_of(h)); });
+  return a;
+}
+
+// Relax the region's live nodes after a change at `changed` (targets refreshed first).
+void settle(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeState& state, Targets& targets,
+            const TopologyOptions& opt, OperationScratch& s) {
+  refresh_targets(mesh, state.rho0, s.seeds, targets, s.marks, s.refresh);
+  s.region.erase(std::remove_if(s.region.begin(), s.region.end(),
+                                [&](index_t v) { return mesh.vertex_deleted(v); }),
+                 s.region.end());
+  const RelaxResult r = relax_local(mesh, frozen, state, targets, s.region, opt.local, s.relax);
+  s.relax_iterations += r.iterations;
+}
+
+}  // namespace
+
+long add_nodes(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeState& state, Targets& targets,
+               const TopologyOptions& opt, OperationScratch& s) {
+  s.candidates.clear();
+  for (index_t f = 0; f < mesh.face_slots(); ++f) {
+    if (mesh.face_deleted(f) || !(targets.A0[f] > 0)) continue;
+    const double ratio = mesh.face_area(f) / targets.A0[f];
+    if (ratio > opt.add_prefilter) s.candidates.emplace_back(-ratio, f);
+  }
+  std::sort(s.candidates.begin(), s.candidates.end());  // most under-resolved first
+  long added = 0;
+  for (const auto& c : s.candidates) {
+    const index_t f = c.second;
+    if (mesh.face_deleted(f)) continue;
+    if (mesh.vertex_count() + 3 > opt.max_vertices) break;
+    s.seeds.assign({mesh.corner(f, 0), mesh.corner(f, 1), mesh.corner(f, 2)});
+    region_of(mesh, s);
+    const RegionCount rc = count_region(mesh, targets, s.region, s.marks);
+    if (!(rc.n0 - rc.n > opt.add_threshold)) continue;  // eq. (12), dN = 3
+    // New nodes at the surface points closest to the edge midpoints (A.1.2).
+    std::array<Vec3, 3> p;
+    std::array<SurfacePoint, 3> sp;
+    for (int k = 0; k < 3; ++k) {
+      const index_t a = mesh.corner(f, k), b = mesh.corner(f, (k + 1) % 3);
+      sp[k] = frozen.project(0.5 * (mesh.position(a) + mesh.position(b)), state.hint[a]);
+      p[k] = sp[k].point;
+    }
+    std::array<index_t, 3> w;
+    for (int k = 0; k < 3; ++k)
+      w[k] = mesh.to(SurfaceMesh::next(mesh.opposite(SurfaceMesh::halfedge(f, k))));
+    const std::array<index_t, 3> mid = mesh.split_face_4(f, p);
+    if (mid[0] == kInvalid) {
+      ++s.blocked_additions;
+      continue;
+    }
+    state.resize(mesh.vertex_slots());
+    for (int k = 0; k < 3; ++k) state.sample(mid[k], sp[k]);
+    added += 3;
+    // Targets around the changed faces, then relax S_loc with the new nodes.
+    s.seeds.insert(s.seeds.end(), {w[0], w[1], w[2], mid[0], mid[1], mid[2]});
+    s.region.insert(s.region.end(), mid.begin(), mid.end());
+    // Reconnect the region first (A.1), so that the local relaxation does not
+    // work against the non-Delaunay triangles Fig. 10 can leave.
+    reconnect_local(mesh, state, s.region, opt.reconnect);
+    settle(mesh, frozen, state, targets, opt, s);
+  }
+  return added;
+}
+
+bool best_fill(const SurfaceMesh& mesh, index_t v, const Vec3& normal,
+               const std::vector<index_t>& ring, std::vector<std::array<index_t, 3>>& fill,
+               int min_valence) {
+  const int nc = static_cast<int>(ring.size());
+  if (nc < 3 || nc > 7) return false;
+  // Tangent-plane coordinates of the ring about v.
+  const Vec3 t1 = normal.unitOrthogonal(), t2 = normal.cross(t1);
+  std::array<Eigen::Vector2d, 7> q;
+  std::array<int, 7> val{};
+  for (int i = 0; i < nc; ++i) {
+    const Vec3 d = mesh.position(ring[i]) - mesh.position(v);
+    q[i] = Eigen::Vector2d(d.dot(t1), d.dot(t2));
+    val[i] = mesh.valence(ring[i]);
+  }
+  double best = -1;
+  const PolygonTriangulation* chosen = nullptr;
+  for (const PolygonTriangulation& tri : polygon_triangulations(nc)) {
+    std::array<int, 7> count{};
+    double min_angle = 1e300;
+    bool ok = true;
+    for (const auto& t : tri) {
+      for (int k = 0; k < 3 && ok; ++k) {
+        const int a = t[k], b = t[(k + 1) % 3];
+        ++count[a];
+        // A diagonal must not be an edge of the mesh already (no duplication).
+        if ((b - a + nc) % nc != 1 && (a - b + nc) % nc != 1 &&
+            mesh.find_halfedge(ring[a], ring[b]) != kInvalid)
+          ok = false;
+      }
+      if (!ok) break;
+      const Eigen::Vector2d u = q[t[1]] - q[t[0]], w = q[t[2]] - q[t[0]];
+      if (!(u.x() * w.y() - u.y() * w.x() > 0)) {  // inverted in the tangent plane
+        ok = false;
+        break;
+      }
+      for (int k = 0; k < 3; ++k) {
+        const Eigen::Vector2d e1 = q[t[(k + 1) % 3]] - q[t[k]], e2 = q[t[(k + 2) % 3]] - q[t[k]];
+        const double ang = std::atan2(std::abs(e1.x() * e2.y() - e1.y() * e2.x()), e1.dot(e2));
+        min_angle = std::min(min_angle, ang);
+      }
+    }
+    if (!ok) continue;
+    // Ring node i loses its edge to v and gains (triangles at i) - 1 diagonals.
+    for (int i = 0; i < nc; ++i)
+      if (val[i] + count[i] - 2 < min_valence) ok = false;
+    if (ok && min_angle > best) {
+      best = min_angle;
+      chosen = &tri;
+    }
+  }
+  if (!chosen) return false;
+  fill.clear();
+  for (const auto& t : *chosen) fill.push_back({{ring[t[0]], ring[t[1]], ring[t[2]]}});
+  return true;
+}
+
+long subtract_nodes(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeState& state,
+                    Targets& targets, const TopologyOptions& opt, OperationScratch& s) {
+  s.candidates.clear();
+  for (index_t v = 0; v < mesh.vertex_slots(); ++v) {
+    if (mesh.vertex_deleted(v)) continue;
+    const int nc = mesh.valence(v);
+    if (nc < opt.reconnect.min_valence || nc > 7) continue;
+    const double a0 = star_a0(mesh, targets, v);
+    if (!(a0 > 0)) continue;
+    const double ratio = star_area(mesh, v) / a0;
+    if (ratio < opt.sub_prefilter) s.candidates.emplace_back(ratio, v);
+  }
+  std::sort(s.candidates.begin(), s.candidates.end());  // most over-resolved first
+  long removed = 0;
+  std::vector<std::array<index_t, 3>> fill;
+  for (const auto& c : s.candidates) {
+    const index_t v = c.second;
+    if (mesh.vertex_deleted(v)) continue;
+    const int nc = mesh.valence(v);
+    if (nc < opt.reconnect.min_valence || nc > 7) continue;
+    mesh.one_ring(v, s.ring);
+    s.seeds = s.ring;
+    region_of(mesh, s);  // the polygon and its first and second neighbours (A.1.2)
+    const RegionCount rc = count_region(mesh, targets, s.region, s.marks);
+    if (!(rc.n - rc.n0 > opt.sub_threshold)) continue;  // eq. (12), dN = 1
+    if (!best_fill(mesh, v, state.normal[v], s.ring, fill, opt.reconnect.min_valence) ||
+        !mesh.remove_vertex(v, fill)) {
+      ++s.blocked_subtractions;
+      continue;
+    }
+    ++removed;
+    settle(mesh, frozen, state, targets, opt, s);
+  }
+  return removed;
+}
+
+long subtract_low_valence(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeState& state,
+                          Targets& targets, const TopologyOptions& opt, OperationScratch& s,
+                          const std::vector<index_t>& low) {
+  long removed = 0;
+  std::vector<std::array<index_t, 3>> fill;
+  for (const index_t v : low) {
+    if (mesh.vertex_deleted(v) || mesh.valence(v) >= 5) continue;
+    mesh.one_ring(v, s.ring);
+    if (!best_fill(mesh, v, state.normal[v], s.ring, fill, 5) || !mesh.remove_vertex(v, fill))
+      continue;
+    ++removed;
+    s.seeds = s.ring;
+    region_of(mesh, s);
+    reconnect_local(mesh, state, s.region, opt.reconnect);
+    settle(mesh, frozen, state, targets, opt, s);
+  }
+  return removed;
+}
+
+}  // namespace asmesh

@@ -1,0 +1,59 @@
+// Node reconnection (A.1, Fig. 12): edge 3-4 with opposite nodes 1, 2 is
+// flipped to 1-2 when l < s1 + s2, l = |x1 - x2|, s_i = |p_i . e|, p_i from
+// node i to the centre of the circle through i, 3, 4, e the unit vector from
+// 1 to 2 -- the Delaunay criterion for edges short against the curvature
+// radius. Flips only where (A.1.2):
+//  - l * kappa < curvature_bound (kappa = max |principal curvature| at the
+//    four nodes; the bound is 1.0, a chord no longer than the radius, see
+//    docs/remesher.md),
+//  - the quadrilateral 1, 3, 2, 4 projects convexly onto the planes of
+//    (1, 3, 4) and (2, 3, 4),
+//  - nodes 3 and 4 keep Nc >= min_valence, and the edge 1-2 does not exist
+//    yet. The paper's constraint is Nc >= 5 (its fits need it on the
+//    current mesh). Here the surface is frozen (fits on the input only), so
+//    during the passes min_valence = 4 is used and raise_valence() restores
+//    Nc >= 5 for the output (docs/remesher.md, "Valence constraint").
+#pragma once
+
+#include <vector>
+
+#include "core/surface_mesh.hpp"
+#include "remesh/node_state.hpp"
+
+namespace asmesh {
+
+struct ReconnectOptions {
+  double curvature_bound = 1.0;
+  int max_sweeps = 20;
+  int min_valence = 5;  ///< least Nc an end node (3, 4) may keep after a flip
+};
+
+/// True if criterion (A.1) and the limits above favour flipping the edge of h.
+bool should_flip(const SurfaceMesh& mesh, const NodeState& state, index_t h,
+                 const ReconnectOptions& options);
+
+struct ReconnectResult {
+  long flips = 0;
+  int sweeps = 0;
+};
+
+/// Sweeps over all edges, flipping where should_flip(), until a sweep flips
+/// none (or max_sweeps).
+ReconnectResult reconnect(SurfaceMesh& mesh, const NodeState& state, const ReconnectOptions& options);
+
+/// As reconnect(), over the edges of `nodes` only (a region after a
+/// topological change); sweeps until none flips (or max_sweeps).
+ReconnectResult reconnect_local(SurfaceMesh& mesh, const NodeState& state,
+                                const std::vector<index_t>& nodes, const ReconnectOptions& options);
+
+/// Output clean-up: raises every node with Nc < 5 to Nc >= 5. For such a
+/// node v each edge (a, b) of its one-ring polygon is a candidate flip to
+/// (v, w) (w across (a, b)); it qualifies if a and b keep Nc >= 5, the quad
+/// projects convexly, the new edge is short against the curvature radius;
+/// the one with the largest Delaunay margin of (A.1), (s1 + s2 - l) / l, is
+/// taken. Repeated until no node qualifies. Returns the flips made; the
+/// nodes still below 5 are left in *stuck (may be null).
+long raise_valence(SurfaceMesh& mesh, const NodeState& state, const ReconnectOptions& options,
+                   std::vector<index_t>* stuck);
+
+}  // namespace asmesh

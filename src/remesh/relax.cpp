@@ -1,0 +1,214 @@
+#include "remesh/relax.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+namespace asmesh {
+
+void project_all(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeState& state) {
+  const index_t n = mesh.vertex_slots();
+  state.resize(n);
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
+  for (index_t v = 0; v < n; ++v) {
+    if (mesh.vertex_deleted(v)) continue;
+    const SurfacePoint s = frozen.project(mesh.position(v), state.hint[v]);
+    mesh.set_position(v, s.point);
+    state.sample(v, s);
+  }
+}
+
+Vec3 node_velocity(const SurfaceMesh& mesh, const NodeState& state, const Targets& t, index_t v,
+                   StepScale* scale) {
+  const Vec3& x = mesh.position(v);
+  double lsum = 0, lmin = 1e300;
+  int nc = 0;
+  mesh.for_each_outgoing(v, [&](index_t h) {
+    const double l = (mesh.position(mesh.to(h)) - x).norm();
+    lsum += l;
+    lmin = std::min(lmin, l);
+    ++nc;
+  });
+  const double cap = kCompressionCap * lsum / nc;
+  Vec3 f = Vec3::Zero();
+  mesh.for_each_outgoing(v, [&](index_t h) {
+    const index_t w = mesh.to(h);
+    const Vec3 e = mesh.position(w) - x;
+    const double l = e.norm();
+    const double l0 = std::min(t.edge(v, w), cap);
+    if (l > 0 && l0 > 0) f += e * ((l - l0) / (l0 * l));  // e_hat * gamma / l0, eq. (9)
+  });
+  if (scale) {
+    scale->length = std::min(t.l0p[v], cap);
+    scale->max_move = kMaxMove * lmin;
+  }
+  const Vec3& n = state.normal[v];
+  return f - n * n.dot(f);  // P = I - n n
+}
+
+namespace {
+
+// Fold measure of v's star: the least cosine between a triangle's normal and
+// v's surface normal (-1 for a collapsed triangle).
+double fold_measure(const SurfaceMesh& mesh, const NodeState& state, index_t v) {
+  double q = 1;
+  mesh.for_each_outgoing(v, [&](index_t h) {
+    const Vec3 a = mesh.face_area_vector(SurfaceMesh::face_of(h));
+    const double n = a.norm();
+    q = std::min(q, n > 0 ? a.dot(state.normal[v]) / n : -1.0);
+  });
+  return q;
+}
+
+// The fold guard: a step is refused if it leaves the star below the limit
+// and worse than it was.
+constexpr double kFoldLimit = 0.2;  // cos 78 degrees
+bool step_folds(const SurfaceMesh& mesh, const NodeState& state, index_t v, double before) {
+  const double after = fold_measure(mesh, state, v);
+  return after < kFoldLimit && after < before;
+}
+
+}  // namespace
+
+RelaxResult relax_global(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeState& state,
+                         Targets& targets, const RelaxOptions& opt) {
+  const index_t n = mesh.vertex_slots();
+  RelaxResult r;
+  std::vector<Vec3> x0(n), v1(n);
+  std::vector<StepScale> len(n);
+  std::vector<std::uint8_t> revert(n, 0), was_held(n, 0);
+  std::vector<double> fold0(n);
+  for (;;) {
+    compute_targets(mesh, state.rho0, targets);
+    double vmax = 0;
+    long held = 0;
+#pragma omp parallel for schedule(static) reduction(max : vmax) reduction(+ : held) if (n > kParallelMin)
+    for (index_t v = 0; v < n; ++v) {
+      if (mesh.vertex_deleted(v)) continue;
+      v1[v] = node_velocity(mesh, state, targets, v, &len[v]);
+      fold0[v] = fold_measure(mesh, state, v);
+      if (was_held[v]) ++held; else vmax = std::max(vmax, v1[v].norm());
+    }
+    r.max_speed = vmax;
+    r.held = held;
+    r.converged = vmax < opt.epsilon;  // eq. (11), over the nodes free to move
+    if (r.converged || r.iterations >= opt.max_iterations) break;
+    ++r.iterations;
+    // Heun: predictor, projection, corrector, projection.
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
+    for (index_t v = 0; v < n; ++v) {
+      if (mesh.vertex_deleted(v)) continue;
+      x0[v] = mesh.position(v);
+      const SurfacePoint s =
+          frozen.project(x0[v] + len[v].move(opt.step, v1[v]), state.hint[v]);
+      mesh.set_position(v, s.point);
+      state.sample(v, s);
+    }
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
+    for (index_t v = 0; v < n; ++v) {
+      if (mesh.vertex_deleted(v)) continue;
+      // Corrector velocity at the predicted positions (targets of the step start).
+      v1[v] = 0.5 * (v1[v] + node_velocity(mesh, state, targets, v));
+    }
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
+    for (index_t v = 0; v < n; ++v) {
+      if (mesh.vertex_deleted(v)) continue;
+      const SurfacePoint s = frozen.project(x0[v] + len[v].move(opt.step, v1[v]), state.hint[v]);
+      mesh.set_position(v, s.point);
+      state.sample(v, s);
+    }
+    // Fold guard: nodes whose star folded go back to the step's start (two
+    // phases, so the outcome does not depend on the thread schedule).
+    std::fill(was_held.begin(), was_held.end(), 0);
+    for (int round = 0; round < 3; ++round) {
+      long reverted = 0;
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
+      for (index_t v = 0; v < n; ++v)
+        revert[v] = !mesh.vertex_deleted(v) && (mesh.position(v) - x0[v]).squaredNorm() > 0 &&
+                    step_folds(mesh, state, v, fold0[v]);
+#pragma omp parallel for schedule(static) reduction(+ : reverted) if (n > kParallelMin)
+      for (index_t v = 0; v < n; ++v)
+        if (revert[v]) {
+          const SurfacePoint s = frozen.project(x0[v], state.hint[v]);
+          mesh.set_position(v, s.point);
+          state.sample(v, s);
+          was_held[v] = 1;
+          ++reverted;
+        }
+      if (reverted == 0) break;
+    }
+  }
+  return r;
+}
+
+RelaxResult relax_local(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeState& state,
+                        Targets& targets, const std::vector<index_t>& nodes,
+                        const RelaxOptions& opt, LocalRelaxScratch& s) {
+  const std::size_t m = nodes.size();
+  s.x0.resize(m);
+  s.v1.resize(m);
+  s.x1.resize(m);
+  s.len.resize(m);
+  s.fold0.resize(m);
+  RelaxResult r;
+  for (;;) {
+    double vmax = 0;
+    for (std::size_t i = 0; i < m; ++i) {
+      s.v1[i] = node_velocity(mesh, state, targets, nodes[i], &s.len[i]);
+      s.fold0[i] = fold_measure(mesh, state, nodes[i]);
+      vmax = std::max(vmax, s.v1[i].norm());
+    }
+    r.max_speed = vmax;
+    r.converged = vmax < opt.epsilon;
+    if (r.converged || r.iterations >= opt.max_iterations) break;
+    ++r.iterations;
+    for (std::size_t i = 0; i < m; ++i) {
+      const index_t v = nodes[i];
+      s.x0[i] = mesh.position(v);
+      const SurfacePoint p = frozen.project(s.x0[i] + s.len[i].move(opt.step, s.v1[i]), state.hint[v]);
+      mesh.set_position(v, p.point);
+      state.sample(v, p);
+    }
+    for (std::size_t i = 0; i < m; ++i) {
+      const index_t v = nodes[i];
+      s.x1[i] = s.x0[i] + s.len[i].move(opt.step, 0.5 * (s.v1[i] + node_velocity(mesh, state, targets, v)));
+    }
+    for (std::size_t i = 0; i < m; ++i) {
+      const index_t v = nodes[i];
+      const SurfacePoint p = frozen.project(s.x1[i], state.hint[v]);
+      mesh.set_position(v, p.point);
+      state.sample(v, p);
+    }
+    for (int round = 0; round < 3; ++round) {  // fold guard, as in relax_global
+      int reverted = 0;
+      for (std::size_t i = 0; i < m; ++i) {
+        const index_t v = nodes[i];
+        if ((mesh.position(v) - s.x0[i]).squaredNorm() > 0 && step_folds(mesh, state, v, s.fold0[i])) {
+          const SurfacePoint p = frozen.project(s.x0[i], state.hint[v]);
+          mesh.set_position(v, p.point);
+          state.sample(v, p);
+          ++reverted;
+        }
+      }
+      if (reverted == 0) break;
+    }
+  }
+  if (r.iterations > 0) refresh_targets(mesh, state.rho0, nodes, targets, s.marks, s.refresh);
+  return r;
+}
+
+EnergyStats mesh_energy(const SurfaceMesh& mesh, const Targets& t) {
+  EnergyStats e;
+  for (index_t h = 0; h < 3 * mesh.face_slots(); ++h) {
+    if (mesh.face_deleted(SurfaceMesh::face_of(h))) continue;
+    const index_t a = mesh.from(h), b = mesh.to(h);
+    if (a > b) continue;  // each edge once
+    const double l = (mesh.position(b) - mesh.position(a)).norm();
+    const double l0 = t.edge(a, b);
+    e.energy += 0.5 * (l - l0) * (l - l0);
+    if (l0 > 0) e.max_rel = std::max(e.max_rel, std::abs(l / l0 - 1.0));
+  }
+  return e;
+}
+
+}  // namespace asmesh

@@ -1,0 +1,18 @@
+// Input repair before freezing: the local fits need Nc >= 5 at every node
+// (A.1.2), so nodes of valence 3 are removed and nodes of valence 4 get an
+// edge by flipping an edge of their link (or are removed where no flip
+// helps). Slivers are left to reconnection (A.1), which flips them away in
+// the first pass.
+#pragma once
+
+#include "core/surface_mesh.hpp"
+
+namespace asmesh {
+
+/// Raises every node to Nc >= 5 (flips and removals only: no node moves).
+/// Returns the number of operations; throws Error(ASM_E_INVALID_MESH) saying
+/// why if it cannot (e.g. a surface with fewer than 12 nodes). The mesh is
+/// compacted on success.
+long repair_valence(SurfaceMesh& mesh);
+
+}  // namespace asmesh

@@ -1,0 +1,79 @@
+// asm_restructure's engine: adaptive restructuring of a SurfaceMesh after
+// Cristini, Blawzdziewicz & Loewenberg 2001, Sec. 2 and Appendix A.
+//
+// One call: repair the input for the fits (Nc >= 5), freeze its surface
+// representation (frozen_surface.hpp), compute L and rho0 on it (eq. 5-8,
+// 14), then repeat passes of {global relaxation (eq. 9, 11) with a
+// reconnection sweep (A.1) every few steps; three-node addition, each
+// followed by reconnection and relaxation of its region; one-node
+// subtraction (eq. 12-13)} until (11), (12) and (A.1) hold everywhere.
+// Phase 1 lets reconnection leave Nc = 4 (the fits are on the frozen input,
+// not on the current mesh); a clean-up restores Nc >= 5 and phase 2 runs the
+// same passes with the paper's Nc >= 5 constraint. See docs/remesher.md.
+#pragma once
+
+#include <vector>
+
+#include "core/params.hpp"
+#include "core/surface_mesh.hpp"
+#include "remesh/operations.hpp"
+#include "remesh/reconnect.hpp"
+
+namespace asmesh {
+
+/// Inputs beyond Params.
+struct RestructureInputs {
+  /// Per input vertex user length scale entering eq. (5) (+inf = none);
+  /// empty = none. Filled by the C layer from host callbacks.
+  std::vector<double> user_L;
+};
+
+/// Internal knobs (defaults are the documented choices; tests and benchmarks
+/// may vary them).
+struct RestructureTuning {
+  TopologyOptions topology;
+  ReconnectOptions reconnect;
+  int global_relax_iterations = 50;  ///< cap per pass
+  /// Least Nc a reconnection or subtraction may leave during phase 1 (4: the
+  /// documented deviation; 5: the paper's constraint throughout). The
+  /// output always has Nc >= 5 where the clean-up can reach it.
+  int pass_min_valence = 4;
+};
+
+struct RestructureReport {
+  index_t nodes_in = 0, nodes_out = 0;
+  long added = 0, removed = 0, flips = 0;
+  long blocked_subtractions = 0; ///< regions over-resolved where no fill qualified
+  long repairs = 0;             ///< operations of the input repair
+  int passes = 0;
+  long relax_iterations = 0;    ///< global + local Heun steps
+  double energy_before = 0;     ///< eq. (1) on the (repaired) input
+  double energy_after = 0;
+  double max_rel_deviation = 0; ///< max |l / l0 - 1| at the end
+  double target_nodes = 0;      ///< integral of rho0 over the surface (Sec. 2.1)
+  /// The same integral on the output mesh (rho0 at its nodes, its node
+  /// areas): the better estimate where the input polyhedron is coarse (its
+  /// chordal area error biases target_nodes low).
+  double target_nodes_out = 0;
+  double max_speed = 0;         ///< max |xdot| at the end, eq. (11)
+  long low_valence_left = 0;    ///< nodes with Nc < 5 the clean-up could not raise
+  long held_nodes = 0;          ///< nodes the fold guard held in the last relaxation step
+  double seconds = 0;
+  bool converged = false;
+};
+
+/// \brief Restructures `mesh` in place (strong guarantee: on any error the
+///        mesh is unchanged, except ASM_E_NOT_CONVERGED, below). The result
+///        is compact; fields are carried.
+/// Throws Error: ASM_E_INVALID_ARGUMENT (parameters, user_L), ASM_E_INVALID_MESH
+/// (input the fits cannot accept, with the reason), ASM_E_LIMIT (the estimated
+/// node count exceeds MAX_VERTICES; checked before refining),
+/// ASM_E_NOT_CONVERGED (pass cap reached: in that case the restructured mesh
+/// IS swapped in -- it is valid, only not fully equilibrated -- and the report
+/// is written to `*report_on_failure` if given).
+RestructureReport restructure(SurfaceMesh& mesh, const Params& params,
+                              const RestructureInputs& inputs = {},
+                              const RestructureTuning& tuning = {},
+                              RestructureReport* report_on_failure = nullptr);
+
+}  // namespace asmesh
