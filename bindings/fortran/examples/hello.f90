@@ -23,4 +23,7 @@ program hello
   call drop%create(xyz, tri, stat=stat, errmsg=errmsg)
   if (stat /= ASM_OK) print '(a)', asmesh_status_string(stat) // ': ' // errmsg
   call drop%destroy()
+  ! Main-program allocatables live until exit: free them explicitly.
+  deallocate(xyz, tri)
+  if (allocated(errmsg)) deallocate(errmsg)
 end program hello

@@ -125,6 +125,7 @@ program legacy_cfd
   call par%destroy()
   call drop%destroy()
 
+  if (allocated(msg)) deallocate(msg)
 contains
 
   !> Reads the mesh back into the code's arrays (checks the fixed sizes).
