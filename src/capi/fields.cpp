@@ -34,8 +34,10 @@ ASM_API asm_status asm_mesh_field_add(asm_mesh* mesh, const char* name, int32_t 
       fail(ASM_E_INVALID_ARGUMENT, "components = ", components, " is outside 1..",
            asmesh::kMaxFieldComponents);
     if (flags & ~ASM_FIELD_CONSERVED)
-      fail(ASM_E_INVALID_ARGUMENT, "flags = ", flags, " has unknown bits (known: ASM_FIELD_CONSERVED)");
-    if (mesh->mesh.find_field(name)) fail(ASM_E_INVALID_ARGUMENT, "a field named '", name, "' exists already");
+      fail(ASM_E_INVALID_ARGUMENT, "flags = ", flags,
+           " has unknown bits (known: ASM_FIELD_CONSERVED)");
+    if (mesh->mesh.find_field(name))
+      fail(ASM_E_INVALID_ARGUMENT, "a field named '", name, "' exists already");
     asmesh::FieldData f;
     f.name = name;
     f.components = components;
@@ -101,8 +103,8 @@ ASM_API asm_status asm_mesh_field_get(double* out, size_t capacity, const asm_me
     require(mesh, "mesh");
     const asmesh::FieldData& f = field_or_fail(mesh, name);
     if (capacity < f.values.size())
-      fail(ASM_E_INVALID_ARGUMENT, "capacity ", capacity, " is too small: field '", name,
-           "' has ", f.values.size(), " values");
+      fail(ASM_E_INVALID_ARGUMENT, "capacity ", capacity, " is too small: field '", name, "' has ",
+           f.values.size(), " values");
     std::copy(f.values.begin(), f.values.end(), out);
   });
 }
@@ -136,8 +138,8 @@ ASM_API asm_status asm_mesh_set_metadata(asm_mesh* mesh, const char* key, const 
     }
     const size_t n = std::strlen(value);
     if (n > asmesh::kMaxMetadataValue)
-      fail(ASM_E_INVALID_ARGUMENT, "metadata value for '", key, "' is ", n,
-           " bytes long (at most ", asmesh::kMaxMetadataValue, ")");
+      fail(ASM_E_INVALID_ARGUMENT, "metadata value for '", key, "' is ", n, " bytes long (at most ",
+           asmesh::kMaxMetadataValue, ")");
     mesh->mesh.metadata()[key] = value;
   });
 }

@@ -47,9 +47,7 @@ void require(const T* p, const char* name) {
   if (p == nullptr) fail(ASM_E_INVALID_ARGUMENT, "argument '", name, "' is NULL");
 }
 
-inline const Params& params_or_default(const asm_params* p) {
-  return p ? p->p : default_params();
-}
+inline const Params& params_or_default(const asm_params* p) { return p ? p->p : default_params(); }
 
 /// Checks `name` against the field/metadata naming rules.
 void require_name(const char* name, const char* what, bool allow_reserved);

@@ -1,12 +1,14 @@
 // asm_mesh_read/write/encode/decode and the VTK time series (asm_series_*).
+#include "io/io.hpp"
+
+#include <sys/stat.h>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <sys/stat.h>
 
 #include "capi/guard.hpp"
-#include "io/io.hpp"
 
 using asmesh::fail;
 using asmesh::capi::guarded;

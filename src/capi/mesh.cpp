@@ -52,7 +52,8 @@ ASM_API asm_status asm_mesh_create(asm_mesh** out, const double* xyz, size_t n_v
     *out = nullptr;
     require(xyz, "xyz");
     require(triangles, "triangles");
-    const size_t cap = static_cast<size_t>(asmesh::default_params().get_int(ASM_PARAM_MAX_VERTICES));
+    const size_t cap =
+        static_cast<size_t>(asmesh::default_params().get_int(ASM_PARAM_MAX_VERTICES));
     if (n_vertices > cap)
       fail(ASM_E_LIMIT, "n_vertices = ", n_vertices, " exceeds the cap of ", cap, " vertices");
     if (n_triangles > 2 * cap + 16)
@@ -89,9 +90,8 @@ ASM_API asm_status asm_mesh_create_ellipsoid(asm_mesh** out, int32_t subdivision
   });
 }
 
-ASM_API asm_status asm_mesh_create_star(asm_mesh** out, int32_t subdivisions,
-                                        asm_radius_fn radius, const double* center,
-                                        void* user_data) {
+ASM_API asm_status asm_mesh_create_star(asm_mesh** out, int32_t subdivisions, asm_radius_fn radius,
+                                        const double* center, void* user_data) {
   return guarded("asm_mesh_create_star", [&] {
     require(out, "out");
     *out = nullptr;
@@ -137,10 +137,10 @@ ASM_API asm_status asm_mesh_merge(asm_mesh** out, const asm_mesh* a, const asm_m
         f.values.insert(f.values.end(), g->values.begin(), g->values.end());
         kept.push_back(std::move(f));
       } else if (g) {
-        asmesh::log_message(ASM_LOG_WARNING,
-                            "asm_mesh_merge: field '" + f.name + "' has " +
-                                std::to_string(f.components) + " components in a but " +
-                                std::to_string(g->components) + " in b: dropped");
+        asmesh::log_message(ASM_LOG_WARNING, "asm_mesh_merge: field '" + f.name + "' has " +
+                                                 std::to_string(f.components) +
+                                                 " components in a but " +
+                                                 std::to_string(g->components) + " in b: dropped");
       } else {
         asmesh::log_message(ASM_LOG_WARNING,
                             "asm_mesh_merge: field '" + f.name + "' is only in a: dropped");
@@ -152,7 +152,8 @@ ASM_API asm_status asm_mesh_merge(asm_mesh** out, const asm_mesh* a, const asm_m
                             "asm_mesh_merge: field '" + g.name + "' is only in b: dropped");
     da.fields = std::move(kept);
     for (const auto& kv : db.metadata) da.metadata.emplace(kv.first, kv.second);
-    const size_t cap = static_cast<size_t>(asmesh::default_params().get_int(ASM_PARAM_MAX_VERTICES));
+    const size_t cap =
+        static_cast<size_t>(asmesh::default_params().get_int(ASM_PARAM_MAX_VERTICES));
     *out = new asm_mesh{asmesh::SurfaceMesh::from_data(std::move(da), cap)};
   });
 }

@@ -44,19 +44,32 @@ extern "C" {
 
 ASM_API const char* asm_status_string(asm_status status) {
   switch (status) {
-    case ASM_OK: return "ASM_OK";
-    case ASM_E_INVALID_ARGUMENT: return "ASM_E_INVALID_ARGUMENT";
-    case ASM_E_INVALID_MESH: return "ASM_E_INVALID_MESH";
-    case ASM_E_IO: return "ASM_E_IO";
-    case ASM_E_FORMAT: return "ASM_E_FORMAT";
-    case ASM_E_OUT_OF_MEMORY: return "ASM_E_OUT_OF_MEMORY";
-    case ASM_E_CALLBACK: return "ASM_E_CALLBACK";
-    case ASM_E_NOT_CONVERGED: return "ASM_E_NOT_CONVERGED";
-    case ASM_E_UNSUPPORTED: return "ASM_E_UNSUPPORTED";
-    case ASM_E_INTERNAL: return "ASM_E_INTERNAL";
-    case ASM_E_LIMIT: return "ASM_E_LIMIT";
-    case ASM_E_NOT_FOUND: return "ASM_E_NOT_FOUND";
-    default: return "ASM_E_UNKNOWN_STATUS";
+    case ASM_OK:
+      return "ASM_OK";
+    case ASM_E_INVALID_ARGUMENT:
+      return "ASM_E_INVALID_ARGUMENT";
+    case ASM_E_INVALID_MESH:
+      return "ASM_E_INVALID_MESH";
+    case ASM_E_IO:
+      return "ASM_E_IO";
+    case ASM_E_FORMAT:
+      return "ASM_E_FORMAT";
+    case ASM_E_OUT_OF_MEMORY:
+      return "ASM_E_OUT_OF_MEMORY";
+    case ASM_E_CALLBACK:
+      return "ASM_E_CALLBACK";
+    case ASM_E_NOT_CONVERGED:
+      return "ASM_E_NOT_CONVERGED";
+    case ASM_E_UNSUPPORTED:
+      return "ASM_E_UNSUPPORTED";
+    case ASM_E_INTERNAL:
+      return "ASM_E_INTERNAL";
+    case ASM_E_LIMIT:
+      return "ASM_E_LIMIT";
+    case ASM_E_NOT_FOUND:
+      return "ASM_E_NOT_FOUND";
+    default:
+      return "ASM_E_UNKNOWN_STATUS";
   }
 }
 

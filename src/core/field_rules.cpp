@@ -18,7 +18,8 @@ std::string name_problem(const std::string& name, bool allow_reserved) {
       return "character " + std::to_string(i) + " (code " +
              std::to_string(static_cast<unsigned char>(c)) + ") is not one of [A-Za-z0-9_.-]";
   }
-  if (!allow_reserved && name.compare(0, 4, "asm_") == 0) return "names starting with 'asm_' are reserved";
+  if (!allow_reserved && name.compare(0, 4, "asm_") == 0)
+    return "names starting with 'asm_' are reserved";
   return "";
 }
 

@@ -22,7 +22,8 @@ SurfaceMesh make_ellipsoid(int level, const Vec3& semi_axes, const Vec3& center)
 
 /// Star-shaped surface center + r(d) d. `radii` gets all unit directions at
 /// once (n x 3, row-major) and fills n radii; it may throw Error.
-SurfaceMesh make_star(int level, const Vec3& center,
-                      const std::function<void(const double* dirs, std::size_t n, double* r)>& radii);
+SurfaceMesh make_star(
+    int level, const Vec3& center,
+    const std::function<void(const double* dirs, std::size_t n, double* r)>& radii);
 
 }  // namespace asmesh

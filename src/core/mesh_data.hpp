@@ -19,8 +19,8 @@ struct FieldData {
 };
 
 struct MeshData {
-  std::vector<double> xyz;       // 3 per vertex
-  std::vector<std::int32_t> tri; // 3 per triangle, counter-clockwise outside
+  std::vector<double> xyz;        // 3 per vertex
+  std::vector<std::int32_t> tri;  // 3 per triangle, counter-clockwise outside
   std::vector<FieldData> fields;
   std::map<std::string, std::string> metadata;
 

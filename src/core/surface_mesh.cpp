@@ -34,8 +34,10 @@ SurfaceMesh SurfaceMesh::from_data(MeshData data, std::size_t max_vertices) {
   if (nv > static_cast<std::size_t>(INT32_MAX / 8) || nt > static_cast<std::size_t>(INT32_MAX / 4))
     fail(ASM_E_LIMIT, "the mesh has ", nv, " vertices and ", nt,
          " triangles: more than 32-bit indices allow");
-  if (nv < 4) fail(ASM_E_INVALID_MESH, "the mesh has ", nv, " vertices: a closed surface needs at least 4");
-  if (nt < 4) fail(ASM_E_INVALID_MESH, "the mesh has ", nt, " triangles: a closed surface needs at least 4");
+  if (nv < 4)
+    fail(ASM_E_INVALID_MESH, "the mesh has ", nv, " vertices: a closed surface needs at least 4");
+  if (nt < 4)
+    fail(ASM_E_INVALID_MESH, "the mesh has ", nt, " triangles: a closed surface needs at least 4");
 
   static const char* axis[3] = {"x", "y", "z"};
   for (std::size_t v = 0; v < nv; ++v)
@@ -73,8 +75,8 @@ SurfaceMesh SurfaceMesh::from_data(MeshData data, std::size_t max_vertices) {
     const Vec3& p0 = m.pos_[m.corner_[3 * t]];
     const Vec3& p1 = m.pos_[m.corner_[3 * t + 1]];
     const Vec3& p2 = m.pos_[m.corner_[3 * t + 2]];
-    const double lmax2 = std::max({(p1 - p0).squaredNorm(), (p2 - p1).squaredNorm(),
-                                   (p0 - p2).squaredNorm()});
+    const double lmax2 =
+        std::max({(p1 - p0).squaredNorm(), (p2 - p1).squaredNorm(), (p0 - p2).squaredNorm()});
     if (!(n.norm() > 1e-14 * lmax2))
       fail(ASM_E_INVALID_MESH, "triangle ", t, " is degenerate: its area is zero (vertices ",
            m.corner_[3 * t], ", ", m.corner_[3 * t + 1], ", ", m.corner_[3 * t + 2],
@@ -160,8 +162,8 @@ void SurfaceMesh::build_connectivity() {
 
   for (index_t s = 0; s < surface_count_; ++s) {
     const double vol = volume(s);
-    const index_t first = static_cast<index_t>(
-        std::find(surface_.begin(), surface_.end(), s) - surface_.begin());
+    const index_t first =
+        static_cast<index_t>(std::find(surface_.begin(), surface_.end(), s) - surface_.begin());
     if (!(vol > 0.0))
       fail(ASM_E_INVALID_MESH, "surface ", s, " (the one containing vertex ", first,
            ") encloses a ", vol < 0 ? "negative" : "zero", " volume (", vol,
@@ -202,8 +204,8 @@ void SurfaceMesh::set_positions_checked(const double* xyz) {
   for (std::size_t v = 0; v < pos_.size(); ++v) {
     for (int c = 0; c < 3; ++c)
       if (!std::isfinite(xyz[3 * v + c]))
-        fail(ASM_E_INVALID_ARGUMENT, "vertex ", v, " has a non-finite coordinate (", axis[c],
-             " = ", xyz[3 * v + c], ")");
+        fail(ASM_E_INVALID_ARGUMENT, "vertex ", v, " has a non-finite coordinate (", axis[c], " = ",
+             xyz[3 * v + c], ")");
     p[v] = Vec3(xyz[3 * v], xyz[3 * v + 1], xyz[3 * v + 2]);
   }
   p.swap(pos_);
@@ -213,8 +215,8 @@ void SurfaceMesh::set_positions_checked(const double* xyz) {
       const Vec3& p0 = pos_[corner_[3 * f]];
       const Vec3& p1 = pos_[corner_[3 * f + 1]];
       const Vec3& p2 = pos_[corner_[3 * f + 2]];
-      const double lmax2 = std::max({(p1 - p0).squaredNorm(), (p2 - p1).squaredNorm(),
-                                     (p0 - p2).squaredNorm()});
+      const double lmax2 =
+          std::max({(p1 - p0).squaredNorm(), (p2 - p1).squaredNorm(), (p0 - p2).squaredNorm()});
       if (!(face_area_vector(f).norm() > 1e-14 * lmax2))
         fail(ASM_E_INVALID_MESH, "the new positions make triangle ", f,
              " degenerate (zero area; vertices ", corner_[3 * f], ", ", corner_[3 * f + 1], ", ",
@@ -223,8 +225,8 @@ void SurfaceMesh::set_positions_checked(const double* xyz) {
     for (index_t s = 0; s < surface_count_; ++s) {
       const double vol = volume(s);
       if (!(vol > 0.0))
-        fail(ASM_E_INVALID_MESH, "the new positions turn surface ", s, " inside out (volume ",
-             vol, ")");
+        fail(ASM_E_INVALID_MESH, "the new positions turn surface ", s, " inside out (volume ", vol,
+             ")");
     }
   } catch (...) {
     p.swap(pos_);
@@ -266,8 +268,7 @@ Vec3 SurfaceMesh::face_area_vector(index_t f) const {
 double SurfaceMesh::area(index_t surface) const {
   double a = 0.0;
   for (index_t f = 0; f < face_slots(); ++f)
-    if (!face_deleted(f) && (surface < 0 || surface_[corner_[3 * f]] == surface))
-      a += face_area(f);
+    if (!face_deleted(f) && (surface < 0 || surface_[corner_[3 * f]] == surface)) a += face_area(f);
   return a;
 }
 

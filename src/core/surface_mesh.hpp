@@ -162,10 +162,10 @@ class SurfaceMesh {
   static constexpr index_t kPending = -2;  // out_ of an added, unconnected vertex
 
   std::vector<Vec3> pos_;
-  std::vector<index_t> corner_;  // 3 per face; kInvalid in slot 0 if deleted
-  std::vector<index_t> twin_;    // per half-edge
-  std::vector<index_t> out_;     // per vertex; kInvalid if deleted
-  std::vector<index_t> surface_; // per vertex
+  std::vector<index_t> corner_;   // 3 per face; kInvalid in slot 0 if deleted
+  std::vector<index_t> twin_;     // per half-edge
+  std::vector<index_t> out_;      // per vertex; kInvalid if deleted
+  std::vector<index_t> surface_;  // per vertex
   std::vector<index_t> free_faces_;
   index_t live_vertices_ = 0;
   index_t live_faces_ = 0;

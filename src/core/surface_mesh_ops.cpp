@@ -175,9 +175,10 @@ std::array<index_t, 3> SurfaceMesh::split_face_4(index_t f, const std::array<Vec
     return fail_result;
   const index_t first = vertex_slots();
   for (int k = 0; k < 3; ++k) mid[k] = add_vertex(p[k], surface_[v[0]]);
-  std::vector<std::array<index_t, 3>> tris = {
-      {{mid[0], mid[1], mid[2]}}, {{v[0], mid[0], mid[2]}}, {{mid[0], v[1], mid[1]}},
-      {{mid[2], mid[1], v[2]}}};
+  std::vector<std::array<index_t, 3>> tris = {{{mid[0], mid[1], mid[2]}},
+                                              {{v[0], mid[0], mid[2]}},
+                                              {{mid[0], v[1], mid[1]}},
+                                              {{mid[2], mid[1], v[2]}}};
   for (int k = 0; k < 3; ++k) {
     const index_t a = v[(k + 1) % 3], b = v[k];
     tris.push_back({{a, mid[k], w[k]}});
