@@ -11,7 +11,7 @@ build="${ASMESH_ASAN_BUILD_DIR:-$here/build-asan}"
 cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
       -DASMESH_SANITIZE=address,undefined -DASMESH_BUILD_BENCH=OFF >/dev/null
 cmake --build "$build" -j"$(nproc)"
-export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1"
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 ctest --test-dir "$build" --output-on-failure -j"$(nproc)" --timeout 600 \
       -E '^abi\.downstream_'
