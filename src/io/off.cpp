@@ -146,12 +146,7 @@ void write_off(const std::string& path, const MeshData& mesh) {
   append_int(b, mesh.triangle_count());
   b += " 0\n";
   for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
-    append_double(b, mesh.xyz[3 * v]);
-    b += ' ';
-    append_double(b, mesh.xyz[3 * v + 1]);
-    b += ' ';
-    append_double(b, mesh.xyz[3 * v + 2]);
-    b += '\n';
+    append_xyz_line(b, &mesh.xyz[3 * v]);
     out.maybe_flush();
   }
   for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {

@@ -161,6 +161,16 @@ inline void append_int(std::string& out, Int value) {
 }
 
 /// strtod in the "C" locale, for the rare out-of-range cases.
+/// Appends "x y z\n" with exact (shortest round-trip) decimals.
+inline void append_xyz_line(std::string& out, const double* p) {
+  append_double(out, p[0]);
+  out += ' ';
+  append_double(out, p[1]);
+  out += ' ';
+  append_double(out, p[2]);
+  out += '\n';
+}
+
 inline double strtod_c(const std::string& text) {
   static const locale_t c_locale = newlocale(LC_ALL_MASK, "C", locale_t{});
   return strtod_l(text.c_str(), nullptr, c_locale);
