@@ -137,7 +137,11 @@ typedef struct asm_params asm_params;
 #define ASM_PARAM_DRACO_BITS 9       /**< int, Draco quantization 8..24; 0 = exact */
 #define ASM_PARAM_DRACO_SPEED 10     /**< int, Draco speed 0 (best) .. 10; 5 */
 #define ASM_PARAM_PLY_ASCII 11       /**< int, 1 = write ASCII PLY; 0 */
-#define ASM_PARAM_COUNT_ 12          /**< one past the last key (internal) */
+#define ASM_PARAM_TIME_STEP_FACTOR 12 /**< double, C in dt = C l_min (asm_step, dt = 0) */
+#define ASM_PARAM_BEM_TOLERANCE 13   /**< double, relative residual of the drop solver */
+#define ASM_PARAM_BEM_MAX_ITERATIONS 14 /**< int, cap on the drop solver's iterations */
+#define ASM_PARAM_NORMAL_VELOCITY 15 /**< int, 1 = move nodes with n (n . u) only; 0 = with u */
+#define ASM_PARAM_COUNT_ 16          /**< one past the last key (internal) */
 
 #define ASM_PARAM_TYPE_DOUBLE 1
 #define ASM_PARAM_TYPE_INT 2
@@ -423,6 +427,261 @@ ASM_API asm_status asm_series_write(asm_series *series, const asm_mesh *mesh,
 
 /** Frees a series handle (the files stay); NULL is a no-op. */
 ASM_API void asm_series_destroy(asm_series *series);
+
+/* ------------------------------------------------------------------------ */
+/* Adaptive restructuring (Sec. 2 and Appendix A of the paper)               */
+/* ------------------------------------------------------------------------ */
+
+/**
+ * User length-scale callback: one of the L_k of eq. (5), L = min(L0, L1, L2,
+ * user ...). Called with the mesh's n current vertices: positions xyz
+ * (3 n), unit outward normals (3 n) and principal curvatures (2 n: kmin, kmax
+ * per vertex) from the local parabolic fits; `mesh` may be read with the
+ * const asm_mesh_* functions (e.g. asm_mesh_field_get for a membrane-strain
+ * or surfactant field), never modified. Writes n lengths into out_length,
+ * which arrives filled with +INFINITY (= no bound at that vertex). Each must
+ * be > 0 and not NaN. Returns 0 on success; any other value aborts the
+ * calling function with ASM_E_CALLBACK, the mesh unchanged.
+ *
+ * Called once per asm_restructure (and per asm_mesh_geometry of a length
+ * quantity), before any node moves, always on the thread that called the
+ * library -- never from an OpenMP worker thread.
+ */
+typedef int (*asm_length_scale_fn)(double *out_length, const asm_mesh *mesh,
+                                   const double *xyz, const double *normals,
+                                   const double *curvatures, size_t n,
+                                   void *user_data);
+
+/** Most length-scale callbacks one mesh holds. */
+#define ASM_MAX_LENGTH_SCALES 8
+
+/**
+ * Registers a length-scale callback on the mesh (at most
+ * ASM_MAX_LENGTH_SCALES; ASM_E_LIMIT beyond). The registration is copied by
+ * asm_mesh_clone and kept through asm_restructure and asm_step; user_data
+ * must outlive it.
+ */
+ASM_API asm_status asm_mesh_add_length_scale(asm_mesh *mesh,
+                                             asm_length_scale_fn fn,
+                                             void *user_data);
+
+/** Removes every length-scale callback of the mesh. */
+ASM_API asm_status asm_mesh_clear_length_scales(asm_mesh *mesh);
+
+/**
+ * Report of asm_restructure. Set struct_size = sizeof(asm_restructure_report)
+ * before the call; the library fills at most struct_size bytes, so a host
+ * compiled against an older, shorter struct keeps working.
+ */
+typedef struct asm_restructure_report {
+  size_t struct_size;
+  int64_t nodes_in;         /**< vertices before */
+  int64_t nodes_out;        /**< vertices after */
+  int64_t nodes_added;      /**< by three-node additions (Fig. 10) and repair */
+  int64_t nodes_removed;    /**< by one-node subtractions (Fig. 11) and repair */
+  int64_t flips;            /**< reconnections (A.1) */
+  int64_t relax_iterations; /**< relaxation steps of eq. (9), global + local */
+  int32_t passes;           /**< restructuring passes */
+  int32_t converged;        /**< 1 if (11), (12) and (A.1) hold everywhere */
+  double energy_before;     /**< mesh energy eq. (1) of the input */
+  double energy_after;      /**< mesh energy eq. (1) of the output */
+  double max_tension;       /**< max over edges of |l / l0 - 1| at the end */
+  double max_speed;         /**< max relaxation speed |xdot| of eq. (11) at the end */
+  double target_nodes;      /**< integral of rho0 over the output (eq. 14) */
+  double seconds;           /**< wall-clock time of the call */
+} asm_restructure_report;
+
+/**
+ * Restructures the mesh in place (Sec. 2.2, App. A): length scales from
+ * curvature (eq. 6), gaps to other surfaces (eq. 7-8, ASM_PARAM_GAP_COEFFICIENT)
+ * and the registered callbacks; spring relaxation, three-node addition,
+ * one-node subtraction and reconnection until eq. (11), (12) and (A.1) hold.
+ * Nodes stay on the smooth surface of the input (local parabolic fits).
+ * Input with nodes of Nc < 5 or poor angles is repaired first. Fields are
+ * interpolated at new nodes; ASM_FIELD_CONSERVED fields keep their surface
+ * integral. Parameters: ALPHA, MAX_LENGTH, EPSILON, RELAX_STEP,
+ * GAP_COEFFICIENT, MAX_PASSES, MAX_THREADS, MAX_VERTICES. report may be NULL.
+ *
+ * Errors (mesh unchanged): ASM_E_INVALID_ARGUMENT, ASM_E_CALLBACK (a callback
+ * failed or returned a length <= 0 or NaN; the message names the vertex),
+ * ASM_E_INVALID_MESH (input the fits cannot accept, with the reason),
+ * ASM_E_LIMIT (the target node count exceeds ASM_PARAM_MAX_VERTICES; checked
+ * before refining). ASM_E_NOT_CONVERGED: the pass cap was reached; the mesh
+ * IS restructured (valid, not fully equilibrated) and the report filled.
+ */
+ASM_API asm_status asm_restructure(asm_mesh *mesh, const asm_params *params,
+                                   asm_restructure_report *report);
+
+/* Per-vertex quantities of asm_mesh_geometry (components in brackets). */
+#define ASM_GEOMETRY_NORMALS 1        /**< [3] unit outward normal */
+#define ASM_GEOMETRY_CURVATURES 2     /**< [2] kmin, kmax (1/R, 1/R on a sphere) */
+#define ASM_GEOMETRY_MEAN_CURVATURE 3 /**< [1] (kmin + kmax) / 2 */
+#define ASM_GEOMETRY_LENGTH_SCALE 4   /**< [1] L of eq. (5), with gap and callbacks */
+#define ASM_GEOMETRY_DENSITY 5        /**< [1] optimal node density rho0, eq. (14) */
+#define ASM_GEOMETRY_EDGE_LENGTH 6    /**< [1] optimal edge length l0' at the node, eq. (A.4) */
+#define ASM_GEOMETRY_GAP 7            /**< [1] distance h to the nearest other surface; +inf if none */
+
+/** Number of doubles per vertex of a geometry quantity. */
+ASM_API asm_status asm_geometry_components(int32_t *out, int32_t quantity);
+
+/**
+ * Computes a per-vertex quantity (ASM_GEOMETRY_*) from the local parabolic
+ * fits into out (vertex-major); capacity counts doubles and must be at least
+ * vertices * components. Length quantities use the params (ALPHA,
+ * MAX_LENGTH, GAP_COEFFICIENT) and call the mesh's length-scale callbacks.
+ */
+ASM_API asm_status asm_mesh_geometry(double *out, size_t capacity,
+                                     const asm_mesh *mesh,
+                                     const asm_params *params,
+                                     int32_t quantity);
+
+/** Bins of asm_quality.valence: valence[k] counts nodes of Nc = k; the last
+ *  bin counts Nc >= ASM_VALENCE_BINS - 1. */
+#define ASM_VALENCE_BINS 16
+
+/** Mesh quality against the optimal edge lengths of the params' alpha. Set
+ *  struct_size = sizeof(asm_quality) before the call. */
+typedef struct asm_quality {
+  size_t struct_size;
+  int64_t vertices;
+  int64_t triangles;
+  double edge_ratio_mean; /**< mean over edges of l / l0 (A.5) */
+  double edge_ratio_std;  /**< standard deviation of l / l0 */
+  double edge_ratio_min;
+  double edge_ratio_max;
+  double min_angle_deg;   /**< smallest triangle angle */
+  double max_angle_deg;   /**< largest triangle angle */
+  double energy;          /**< mesh energy, eq. (1) */
+  double target_nodes;    /**< integral of rho0 over the surface, eq. (14) */
+  int64_t valence[ASM_VALENCE_BINS]; /**< coordination-number histogram */
+} asm_quality;
+
+/** Measures the mesh's quality (see asm_quality). Calls the length-scale
+ *  callbacks. */
+ASM_API asm_status asm_mesh_quality(asm_quality *out, const asm_mesh *mesh,
+                                    const asm_params *params);
+
+/* ------------------------------------------------------------------------ */
+/* Evolution: velocities and time steps (Sec. 2.3.2 and 4)                   */
+/* ------------------------------------------------------------------------ */
+
+/* Imposed linear flows u = G x, for asm_flow_gradient (strain rate 1). */
+#define ASM_FLOW_NONE 0                /**< u = 0 (relaxation) */
+#define ASM_FLOW_SHEAR 1               /**< u = y e_x */
+#define ASM_FLOW_AXISYMMETRIC_STRAIN 2 /**< (u_r, u_z) = (-r/2, z) */
+#define ASM_FLOW_PLANAR_EXTENSION 3    /**< u = (x, -y, 0) */
+
+/** Writes the velocity gradient G (9 doubles, row-major: u_i = G_ij x_j) of a
+ *  named flow (ASM_FLOW_*). */
+ASM_API asm_status asm_flow_gradient(double *out, int32_t flow);
+
+/** Opaque velocity source for asm_step: a host flow or drops in Stokes flow. */
+typedef struct asm_velocity asm_velocity;
+
+/**
+ * Host velocity callback: writes the velocities (3 n, interleaved) at n
+ * points xyz (3 n) at time t. Returns 0 on success; any other value (or a
+ * non-finite velocity) aborts the call with ASM_E_CALLBACK, the mesh
+ * unchanged. Called on the calling thread, once per stage of a step.
+ */
+typedef int (*asm_velocity_fn)(double *out_u, const double *xyz, size_t n,
+                               double time, void *user_data);
+
+/** Host linear flow u = u0 + G x (eq. 16): gradient 9 doubles row-major;
+ *  u0 3 doubles or NULL (zero). Values are copied. */
+ASM_API asm_status asm_velocity_create_linear(asm_velocity **out,
+                                              const double *gradient,
+                                              const double *u0);
+
+/** Host velocity callback; user_data must outlive the source. */
+ASM_API asm_status asm_velocity_create_callback(asm_velocity **out,
+                                                asm_velocity_fn fn,
+                                                void *user_data);
+
+/**
+ * Drops of viscosity ratio lambda (> 0) with constant tension in the imposed
+ * flow Ca G x: node velocities from the boundary-integral equation (17) with
+ * f = (kmin + kmax) n (18), over every surface of the mesh (Sec. 4.1).
+ * Lengths in drop radii, time in mu a / sigma. lambda = 1 is explicit; other
+ * lambda are solved iteratively (ASM_PARAM_BEM_TOLERANCE,
+ * ASM_PARAM_BEM_MAX_ITERATIONS), warm-started from the previous step.
+ * gradient may be NULL (no imposed flow).
+ */
+ASM_API asm_status asm_velocity_create_drops(asm_velocity **out,
+                                             const double *gradient,
+                                             double capillary_number,
+                                             double viscosity_ratio);
+
+/** Frees a velocity source; NULL is a no-op. */
+ASM_API void asm_velocity_destroy(asm_velocity *velocity);
+
+/** Simulation time of the mesh (0 after creation or reading; advanced by
+ *  asm_step, copied by asm_mesh_clone). */
+ASM_API asm_status asm_mesh_time(double *out, const asm_mesh *mesh);
+
+/** Sets the simulation time (finite). */
+ASM_API asm_status asm_mesh_set_time(asm_mesh *mesh, double time);
+
+/**
+ * Velocities (3 per vertex) of a source at the mesh's current nodes and
+ * time, without moving them: for hosts that couple asmesh to their own
+ * solvers. capacity counts vertices. ASM_PARAM_NORMAL_VELOCITY does not
+ * apply: the full velocity is returned.
+ */
+ASM_API asm_status asm_mesh_velocities(double *out, size_t capacity,
+                                       const asm_mesh *mesh,
+                                       const asm_params *params,
+                                       const asm_velocity *velocity);
+
+/** Report of asm_step / asm_advance. Set struct_size = sizeof(asm_step_report). */
+typedef struct asm_step_report {
+  size_t struct_size;
+  double time;              /**< mesh time after the call */
+  double dt;                /**< the (last) step taken */
+  int64_t steps;            /**< steps taken (1 for asm_step) */
+  int64_t vertices;         /**< after restructuring */
+  int64_t iterations;       /**< drop-solver iterations, summed over stages and steps */
+  double residual;          /**< largest final relative residual of the solver */
+  double max_speed;         /**< max |u| over the nodes in the (last) step */
+  double volume;            /**< total enclosed volume after the call */
+  int64_t nodes_added;      /**< by restructuring, summed */
+  int64_t nodes_removed;
+  int64_t flips;
+  int32_t restructure_converged; /**< 0 if any restructuring hit its pass cap */
+  int32_t reserved_;
+  double seconds_velocity;  /**< wall-clock time in the velocity source */
+  double seconds_restructure; /**< wall-clock time in asm_restructure */
+} asm_step_report;
+
+/**
+ * Advances the mesh by one step of eq. (15), x' = u, with second-order
+ * (Heun) time stepping, then restructures it (asm_restructure with the same
+ * params and the mesh's callbacks) and advances its time. dt > 0 is the
+ * step; dt = 0 picks dt = ASM_PARAM_TIME_STEP_FACTOR * l_min, the
+ * capillary-stability criterion of Sec. 4.1.1 (l_min the shortest edge).
+ * ASM_PARAM_NORMAL_VELOCITY = 1 moves nodes with the normal component only
+ * (the shape evolves the same; node placement is the remesher's).
+ *
+ * Errors leave the mesh as it was: ASM_E_INVALID_ARGUMENT, ASM_E_CALLBACK
+ * (a velocity or length callback failed or gave NaN/Inf), ASM_E_NOT_CONVERGED
+ * (the drop solver did not reach its tolerance), ASM_E_INVALID_MESH (the step
+ * would fold or invert the surface: take a smaller dt), ASM_E_LIMIT. A
+ * restructuring that reaches its pass cap does not fail the step: the report
+ * says restructure_converged = 0 and a warning is logged.
+ */
+ASM_API asm_status asm_step(asm_mesh *mesh, const asm_params *params,
+                            const asm_velocity *velocity, double dt,
+                            asm_step_report *report);
+
+/**
+ * Steps with dt = 0 (automatic) until the mesh time reaches t_end (the last
+ * step shortened to land on it), at most max_steps steps (ASM_E_LIMIT
+ * beyond, the mesh then valid at the time reached). On an error the mesh is
+ * left after the last successful step and the report says how far it got.
+ */
+ASM_API asm_status asm_advance(asm_mesh *mesh, const asm_params *params,
+                               const asm_velocity *velocity, double t_end,
+                               int64_t max_steps, asm_step_report *report);
 
 #ifdef __cplusplus
 }

@@ -5,14 +5,29 @@
 
 #include <new>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "core/error.hpp"
 #include "core/mesh_data.hpp"
 #include "core/params.hpp"
 #include "core/surface_mesh.hpp"
 
+/// A registered length-scale callback (asm_mesh_add_length_scale).
+struct asm_length_scale_entry {
+  asm_length_scale_fn fn = nullptr;
+  void* user_data = nullptr;
+};
+
 struct asm_mesh {
+  explicit asm_mesh(asmesh::SurfaceMesh m) : mesh(std::move(m)) {}
   asmesh::SurfaceMesh mesh;
+  std::vector<asm_length_scale_entry> length_scales;  ///< at most ASM_MAX_LENGTH_SCALES
+  double time = 0.0;                                   ///< simulation time (asm_step)
+  /// The drop solver's last velocities, one xyz per vertex slot of `mesh`
+  /// (warm start of the next step); empty when unknown. Reset whenever the
+  /// vertex set changes other than through asm_step.
+  std::vector<double> warm_velocity;
 };
 
 struct asm_params {

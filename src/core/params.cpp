@@ -32,6 +32,14 @@ constexpr ParamSpec kSpecs[] = {
      "Draco encoder speed: 0 = best compression, 10 = fastest"},
     {ASM_PARAM_PLY_ASCII, "ply_ascii", ASM_PARAM_TYPE_INT, 0, 0, 1,
      "1 = write PLY as ASCII, 0 = binary little-endian"},
+    {ASM_PARAM_TIME_STEP_FACTOR, "time_step_factor", ASM_PARAM_TYPE_DOUBLE, 0.1, 1e-6, 10.0,
+     "C of the automatic time step dt = C l_min (Sec. 4.1.1), in units of mu/sigma"},
+    {ASM_PARAM_BEM_TOLERANCE, "bem_tolerance", ASM_PARAM_TYPE_DOUBLE, 1e-8, 1e-15, 0.1,
+     "relative residual at which the drop solver's iteration stops"},
+    {ASM_PARAM_BEM_MAX_ITERATIONS, "bem_max_iterations", ASM_PARAM_TYPE_INT, 200, 1, 1e5,
+     "cap on the drop solver's iterations per velocity evaluation"},
+    {ASM_PARAM_NORMAL_VELOCITY, "normal_velocity", ASM_PARAM_TYPE_INT, 1, 0, 1,
+     "1 = asm_step moves nodes with the normal velocity component only; 0 = full velocity"},
 };
 
 }  // namespace
