@@ -41,6 +41,25 @@ if(ASMESH_SANITIZE)
   endif()
 endif()
 
+# libFuzzer harnesses (tests/fuzz, tools/run-fuzz.sh): everything is built
+# with coverage instrumentation for libFuzzer plus ASan and UBSan; the
+# harnesses link libFuzzer's main. clang only.
+option(ASMESH_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang only)" OFF)
+if(ASMESH_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang" OR NOT CMAKE_C_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ASMESH_FUZZ=ON needs clang (CC=clang CXX=clang++)")
+  endif()
+  if(ASMESH_SANITIZE)
+    message(FATAL_ERROR "ASMESH_FUZZ=ON brings its own sanitizers; leave ASMESH_SANITIZE empty")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  # Instrumented loops cannot always be vectorized: clang then warns about
+  # every "#pragma omp simd" it could not honour.
+  add_compile_options(-Wno-pass-failed)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 configure_file(include/asmesh/asmesh_version.h.in
                ${PROJECT_BINARY_DIR}/include/asmesh/asmesh_version.h @ONLY)
 
@@ -52,6 +71,17 @@ file(GLOB ASMESH_SOURCES CONFIGURE_DEPENDS
      src/core/*.cpp src/geometry/*.cpp src/remesh/*.cpp src/evolve/*.cpp
      src/bem/*.cpp src/io/*.cpp src/capi/*.cpp)
 add_library(asmesh_objects OBJECT ${ASMESH_SOURCES})
+if(ASMESH_FUZZ)
+  # Only the parsers (src/io) get libFuzzer's comparison tracing, where it
+  # pays; elsewhere it made a restructuring ~100x slower (Eigen's small
+  # inline functions, out of line under instrumentation, compare in every
+  # call). Edge counters stay everywhere.
+  foreach(src ${ASMESH_SOURCES})
+    if(NOT src MATCHES "/src/io/")
+      set_property(SOURCE ${src} APPEND PROPERTY COMPILE_OPTIONS -fno-sanitize-coverage=trace-cmp)
+    endif()
+  endforeach()
+endif()
 target_include_directories(asmesh_objects PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
@@ -75,7 +105,12 @@ target_include_directories(asmesh PUBLIC
 target_link_libraries(asmesh PRIVATE draco::draco_static OpenMP::OpenMP_CXX)
 target_link_options(asmesh PRIVATE
   "LINKER:--version-script=${PROJECT_SOURCE_DIR}/src/capi/asmesh.map"
-  "LINKER:--exclude-libs,ALL" "LINKER:--no-undefined" "LINKER:--as-needed")
+  "LINKER:--exclude-libs,ALL" "LINKER:--as-needed")
+if(NOT ASMESH_FUZZ)
+  # (clang's sanitizer runtimes live in the executable, so a fuzz build's
+  # library has undefined __asan_/__ubsan_ symbols until it is loaded.)
+  target_link_options(asmesh PRIVATE "LINKER:--no-undefined")
+endif()
 set_target_properties(asmesh PROPERTIES
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
   LINK_DEPENDS ${PROJECT_SOURCE_DIR}/src/capi/asmesh.map
@@ -125,6 +160,9 @@ if(ASMESH_BUILD_TESTS)
 endif()
 if(ASMESH_BUILD_BENCH AND EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
+endif()
+if(ASMESH_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 if(EXISTS ${PROJECT_SOURCE_DIR}/examples/CMakeLists.txt)
   add_subdirectory(examples)

@@ -403,7 +403,9 @@ def draw(ax, verts, tris, vrgb, frgb, elev, azim, edges=True, edge_width=0.3,
     if centre is None:
         lo, hi = verts.min(axis=0), verts.max(axis=0)
         centre = 0.5 * (lo + hi)
-        half = 0.5 * np.linalg.norm(hi - lo) / np.sqrt(3) * 1.08
+        # half the longest side: an elongated shape fits in any view (the
+        # same as the diagonal / sqrt(3) for a cube-like bounding box)
+        half = 0.5 * np.max(hi - lo) * 1.08
     for setter, c in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), centre):
         setter(c - half, c + half)
     ax.set_proj_type("ortho")

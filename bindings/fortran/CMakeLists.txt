@@ -12,11 +12,11 @@
 get_target_property(_asmesh_src asmesh SOURCE_DIR)
 set(ASMESH_FORTRAN_HEADER ${_asmesh_src}/include/asmesh/asmesh.h)
 file(GLOB ASMESH_FORTRAN_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*.f90)
-set(ASMESH_FORTRAN_EXAMPLES hello legacy_cfd)
+set(ASMESH_FORTRAN_EXAMPLES hello drop legacy_cfd)
 
-# These need no compiler: the raw interfaces and constants must match the
-# header, every wrapper must be called by a test, and the README example
-# must be the file that is built and run.
+# These need no compiler: the raw interfaces, constants and structs must
+# match the header, every wrapper must be called by a test, and the README
+# examples must be the files that are built and run.
 if(ASMESH_BUILD_TESTS)
   add_test(NAME fortran.header_sync
            COMMAND ${CMAKE_COMMAND} -DHEADER=${ASMESH_FORTRAN_HEADER}
@@ -30,6 +30,7 @@ if(ASMESH_BUILD_TESTS)
   add_test(NAME fortran.readme_example
            COMMAND ${CMAKE_COMMAND} -DREADME=${CMAKE_CURRENT_SOURCE_DIR}/README.md
                    -DEXAMPLE=${CMAKE_CURRENT_SOURCE_DIR}/examples/hello.f90
+                   -DEXAMPLE2=${CMAKE_CURRENT_SOURCE_DIR}/examples/drop.f90
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/check_readme_example.cmake)
 endif()
 
@@ -120,9 +121,12 @@ unset(CMAKE_REQUIRED_FLAGS)
 unset(CMAKE_REQUIRED_LINK_OPTIONS)
 foreach(src ${ASMESH_FORTRAN_TESTS})
   get_filename_component(name ${src} NAME_WE)
-  add_executable(fortran_${name} ${src} tests/support/asmesh_test_support.f90)
+  add_executable(fortran_${name} ${src} tests/support/asmesh_test_support.f90 tests/support/reference.c)
   target_link_libraries(fortran_${name} PRIVATE asmesh_fortran)
-  target_compile_options(fortran_${name} PRIVATE ${ASMESH_Fortran_WARNINGS} ${ASMESH_Fortran_WERROR} ${_test_flags})
+  # (The flags are gfortran's: the C file of tests/support gets the
+  # project's C warnings instead.)
+  target_compile_options(fortran_${name} PRIVATE
+    "$<$<COMPILE_LANGUAGE:Fortran>:${ASMESH_Fortran_WARNINGS};${ASMESH_Fortran_WERROR};${_test_flags}>")
   set_target_properties(fortran_${name} PROPERTIES
     Fortran_MODULE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/mod_tests/${name})
   if(name STREQUAL "error_stop")

@@ -8,7 +8,7 @@
 !
 ! Conventions (see bindings/fortran/README.md for the long version):
 !
-!  * Handles. asm_mesh_t, asm_params_t and asm_series_t each own one C handle.
+!  * Handles. asm_mesh_t, asm_params_t, asm_series_t and asm_velocity_t each own one C handle.
 !    Free it with %destroy() (a no-op on an empty handle, so destroying twice
 !    is safe). Assignment `b = a` makes an independent deep copy (through
 !    asm_mesh_clone / asm_params_clone); both must be destroyed. %move_from(a)
@@ -43,7 +43,7 @@
 !    re-exported, as are the ISO_C_BINDING names callbacks need (c_ptr,
 !    c_loc, c_f_pointer, c_funloc, c_double, c_int, c_int32_t, c_size_t, ...).
 !
-! Adding a wrapper for a new C function (asm_restructure, asm_step, ...):
+! Adding a wrapper for a new C function:
 ! an interface in asmesh_c.f90, a `procedure ::` line in the type, and a
 ! subroutine here that calls it and passes its status to finish() (a new
 ! free function asmesh_* also goes into the public list below).
@@ -55,10 +55,11 @@ module asmesh_handles
   ! (at the end of this file) re-exports them with asmesh_c, so that the
   ! specific procedures (mesh_create, ...) never clash with a user's names.
   private
-  public :: asm_mesh_t, asm_params_t, asm_series_t
+  public :: asm_mesh_t, asm_params_t, asm_series_t, asm_velocity_t
   public :: asmesh_string, asmesh_status_string, asmesh_last_error, asmesh_version, &
             asmesh_version_string, asmesh_set_log_callback, asmesh_param_bounds, &
-            asmesh_param_type, asmesh_param_name
+            asmesh_param_type, asmesh_param_name, asmesh_geometry_components, &
+            asmesh_flow_gradient
 
   ! ----------------------------------------------------------------- types ---
   type :: asm_mesh_t
@@ -105,6 +106,17 @@ module asmesh_handles
     procedure :: write => mesh_write
     procedure :: encode => mesh_encode
     procedure :: decode => mesh_decode
+    procedure :: add_length_scale => mesh_add_length_scale
+    procedure :: clear_length_scales => mesh_clear_length_scales
+    procedure :: restructure => mesh_restructure
+    procedure, private :: mesh_geometry_1, mesh_geometry_2
+    generic :: geometry => mesh_geometry_1, mesh_geometry_2
+    procedure :: quality => mesh_quality
+    procedure :: time => mesh_time
+    procedure :: set_time => mesh_set_time
+    procedure :: velocities => mesh_velocities
+    procedure :: step => mesh_step
+    procedure :: advance => mesh_advance
     procedure, private :: mesh_assign
     generic :: assignment(=) => mesh_assign
     final :: mesh_final
@@ -146,6 +158,26 @@ module asmesh_handles
     generic :: assignment(=) => series_assign
     final :: series_final
   end type asm_series_t
+
+  !> A velocity source for step/advance (asm_velocity): a linear flow, a
+  !> bind(C) velocity callback, or drops in Stokes flow. No C clone: it
+  !> cannot be copied (assigning a non-empty one stops); use %move_from.
+  type :: asm_velocity_t
+    private
+    type(c_ptr) :: ptr = c_null_ptr
+    type(c_ptr) :: owner = c_null_ptr
+  contains
+    procedure :: create_linear => velocity_create_linear
+    procedure :: create_callback => velocity_create_callback
+    procedure :: create_drops => velocity_create_drops
+    procedure :: move_from => velocity_move_from
+    procedure :: destroy => velocity_destroy
+    procedure :: is_associated => velocity_is_associated
+    procedure :: handle => velocity_handle
+    procedure, private :: velocity_assign
+    generic :: assignment(=) => velocity_assign
+    final :: velocity_final
+  end type asm_velocity_t
 
   interface
     function c_strlen(s) result(n) bind(C, name="strlen")
@@ -235,6 +267,20 @@ contains
     type(c_ptr) :: p
     p = c_loc(x)
   end function series_addr
+
+  function velocity_addr(x) result(p)
+    type(asm_velocity_t), intent(in), target :: x
+    type(c_ptr) :: p
+    p = c_loc(x)
+  end function velocity_addr
+
+  !> Velocity gradient G(i, j) (u_i = sum_j G(i, j) x_j) -> the C API's
+  !> 9 doubles, row-major.
+  pure function row_major(g) result(flat)
+    real(c_double), intent(in) :: g(3, 3)
+    real(c_double) :: flat(9)
+    flat = reshape(transpose(g), [9])
+  end function row_major
 
   function params_handle(params) result(p)
     type(asm_params_t), intent(in), optional :: params
@@ -992,6 +1038,235 @@ contains
     if (present(errmsg)) errmsg = msg
   end subroutine mesh_decode
 
+  ! --------------------------------------------------------- restructuring --
+
+  !> Registers a user length scale (one of the L_k of eq. 5) on the mesh: fn
+  !> is a bind(C) function with the interface asm_length_scale_fn, called
+  !> once per restructure/step (and per geometry of a length quantity and
+  !> quality) with the mesh's vertices; user_data (c_loc of a target, e.g.
+  !> the program's own array) is passed back to it. At most
+  !> ASM_MAX_LENGTH_SCALES (ASM_E_LIMIT beyond). The registration is copied
+  !> by assignment, clone_from and merge: user_data must outlive the mesh
+  !> and every copy of it (or call %clear_length_scales on the copies).
+  subroutine mesh_add_length_scale(self, fn, user_data, stat, errmsg)
+    class(asm_mesh_t), intent(inout) :: self
+    procedure(asm_length_scale_fn) :: fn
+    type(c_ptr), intent(in), optional :: user_data
+    integer, intent(out), optional :: stat
+    character(len=:), allocatable, intent(out), optional :: errmsg
+    character(len=:), allocatable :: msg
+    type(c_ptr) :: ud
+    ud = c_null_ptr
+    if (present(user_data)) ud = user_data
+    call finish(asm_mesh_add_length_scale(self%ptr, c_funloc(fn), ud), stat, msg)
+    if (present(errmsg)) errmsg = msg
+  end subroutine mesh_add_length_scale
+
+  !> Removes every length-scale callback of the mesh.
+  subroutine mesh_clear_length_scales(self, stat, errmsg)
+    class(asm_mesh_t), intent(inout) :: self
+    integer, intent(out), optional :: stat
+    character(len=:), allocatable, intent(out), optional :: errmsg
+    character(len=:), allocatable :: msg
+    call finish(asm_mesh_clear_length_scales(self%ptr), stat, msg)
+    if (present(errmsg)) errmsg = msg
+  end subroutine mesh_clear_length_scales
+
+  !> Restructures the mesh in place (asm_restructure). report (optional)
+  !> gets the counts; struct_size is set here. Failures leave the mesh as it
+  !> was, except ASM_E_NOT_CONVERGED: the mesh IS restructured (valid, not
+  !> fully equilibrated) and report is filled.
+  subroutine mesh_restructure(self, params, report, stat, errmsg)
+    class(asm_mesh_t), intent(inout) :: self
+    type(asm_params_t), intent(in), optional :: params
+    type(asm_restructure_report), intent(out), optional :: report
+    integer, intent(out), optional :: stat
+    character(len=:), allocatable, intent(out), optional :: errmsg
+    character(len=:), allocatable :: msg
+    type(asm_restructure_report) :: r
+    integer(c_int32_t) :: st
+    r%struct_size = c_sizeof(r)
+    st = asm_restructure(self%ptr, params_handle(params), r)
+    if (present(report)) report = r
+    call finish(st, stat, msg)
+    if (present(errmsg)) errmsg = msg
+  end subroutine mesh_restructure
+
+  !> Components (doubles per vertex) of a geometry quantity ASM_GEOMETRY_*
+  !> (0 on failure).
+  function asmesh_geometry_components(quantity, stat, errmsg) result(k)
+    integer, intent(in) :: quantity
+    integer, intent(out), optional :: stat
+    character(len=:), allocatable, intent(out), optional :: errmsg
+    character(len=:), allocatable :: msg
+    integer :: k
+    integer(c_int32_t) :: out
+    out = 0
+    call finish(asm_geometry_components(out, int(quantity, c_int32_t)), stat, msg)
+    if (present(errmsg)) errmsg = msg
+    k = int(out)
+  end function asmesh_geometry_components
+
+  !> A per-vertex quantity ASM_GEOMETRY_*, flat (vertex-major) into
+  !> values(capacity >= vertex_count * components).
+  subroutine mesh_geometry_1(self, quantity, values, params, stat, errmsg)
+    class(asm_mesh_t), intent(in) :: self
+    integer, intent(in) :: quantity
+    real(c_double), intent(inout), contiguous :: values(:)
+    type(asm_params_t), intent(in), optional :: params
+    integer, intent(out), optional :: stat
+    character(len=:), allocatable, intent(out), optional :: errmsg
+    character(len=:), allocatable :: msg
+    call finish(asm_mesh_geometry(values, int(size(values), c_size_t), self%ptr, params_handle(params), &
+                                  int(quantity, c_int32_t)), stat, msg)
+    if (present(errmsg)) errmsg = msg
+  end subroutine mesh_geometry_1
+
+  !> A per-vertex quantity into values(components, capacity >= vertex_count),
+  !> e.g. normals(3, n) for ASM_GEOMETRY_NORMALS.
+  subroutine mesh_geometry_2(self, quantity, values, params, stat, errmsg)
+    class(asm_mesh_t), intent(in) :: self
+    integer, intent(in) :: quantity
+    real(c_double), intent(inout), contiguous :: values(:, :)
+    type(asm_params_t), intent(in), optional :: params
+    integer, intent(out), optional :: stat
+    character(len=:), allocatable, intent(out), optional :: errmsg
+    character(len=:), allocatable :: msg
+    integer(c_int32_t) :: k, st
+    k = 0
+    st = asm_geometry_components(k, int(quantity, c_int32_t))
+    if (st == ASM_OK .and. k /= size(values, 1)) then
+      call fail(ASM_E_INVALID_ARGUMENT, 'asm_mesh_t%geometry: values must have shape (components, n) = (' &
+                // itoa(int(k)) // ', n) for quantity ' // itoa(quantity), stat, msg)
+      if (present(errmsg)) errmsg = msg
+      return
+    end if
+    if (st == ASM_OK) st = asm_mesh_geometry(values, int(size(values), c_size_t), self%ptr, &
+                                             params_handle(params), int(quantity, c_int32_t))
+    call finish(st, stat, msg)
+    if (present(errmsg)) errmsg = msg
+  end subroutine mesh_geometry_2
+
+  !> The mesh's quality (asm_mesh_quality) into q; calls the length scales.
+  !> q%valence(k + 1) counts the nodes of valence k.
+  subroutine mesh_quality(self, q, params, stat, errmsg)
+    class(asm_mesh_t), intent(in) :: self
+    type(asm_quality), intent(out) :: q
+    type(asm_params_t), intent(in), optional :: params
+    integer, intent(out), optional :: stat
+    character(len=:), allocatable, intent(out), optional :: errmsg
+    character(len=:), allocatable :: msg
+    q%struct_size = c_sizeof(q)
+    call finish(asm_mesh_quality(q, self%ptr, params_handle(params)), stat, msg)
+    if (present(errmsg)) errmsg = msg
+  end subroutine mesh_quality
+
+  ! ------------------------------------------------------------- evolution --
+
+  !> Velocity gradient G(i, j), u_i = sum_j G(i, j) x_j, of a named flow
+  !> ASM_FLOW_* (zero on failure). A subroutine, not a function: gfortran 12
+  !> loses errmsg through array-valued functions.
+  subroutine asmesh_flow_gradient(flow, g, stat, errmsg)
+    integer, intent(in) :: flow
+    real(c_double), intent(out) :: g(3, 3)
+    integer, intent(out), optional :: stat
+    character(len=:), allocatable, intent(out), optional :: errmsg
+    character(len=:), allocatable :: msg
+    real(c_double) :: flat(9)
+    integer(c_int32_t) :: st
+    flat = 0
+    g = 0
+    st = asm_flow_gradient(flat, int(flow, c_int32_t))
+    if (st == ASM_OK) g = transpose(reshape(flat, [3, 3]))
+    call finish(st, stat, msg)
+    if (present(errmsg)) errmsg = msg
+  end subroutine asmesh_flow_gradient
+
+  !> Simulation time of the mesh (0 after creation; advanced by step).
+  real(c_double) function mesh_time(self, stat, errmsg) result(t)
+    class(asm_mesh_t), intent(in) :: self
+    integer, intent(out), optional :: stat
+    character(len=:), allocatable, intent(out), optional :: errmsg
+    character(len=:), allocatable :: msg
+    t = 0
+    call finish(asm_mesh_time(t, self%ptr), stat, msg)
+    if (present(errmsg)) errmsg = msg
+  end function mesh_time
+
+  !> Sets the simulation time (finite).
+  subroutine mesh_set_time(self, time, stat, errmsg)
+    class(asm_mesh_t), intent(inout) :: self
+    real(c_double), intent(in) :: time
+    integer, intent(out), optional :: stat
+    character(len=:), allocatable, intent(out), optional :: errmsg
+    character(len=:), allocatable :: msg
+    call finish(asm_mesh_set_time(self%ptr, time), stat, msg)
+    if (present(errmsg)) errmsg = msg
+  end subroutine mesh_set_time
+
+  !> Velocities of a source at the nodes, u(3, capacity >= vertex_count),
+  !> without moving them (the full velocity).
+  subroutine mesh_velocities(self, velocity, u, params, stat, errmsg)
+    class(asm_mesh_t), intent(in) :: self
+    type(asm_velocity_t), intent(in) :: velocity
+    real(c_double), intent(inout), contiguous :: u(:, :)
+    type(asm_params_t), intent(in), optional :: params
+    integer, intent(out), optional :: stat
+    character(len=:), allocatable, intent(out), optional :: errmsg
+    character(len=:), allocatable :: msg
+    if (size(u, 1) /= 3) then
+      call fail(ASM_E_INVALID_ARGUMENT, 'asm_mesh_t%velocities: u must have shape (3, n)', stat, msg)
+      if (present(errmsg)) errmsg = msg
+      return
+    end if
+    call finish(asm_mesh_velocities(u, int(size(u, 2), c_size_t), self%ptr, params_handle(params), &
+                                    velocity%ptr), stat, msg)
+    if (present(errmsg)) errmsg = msg
+  end subroutine mesh_velocities
+
+  !> One step of x' = u (Heun) and a restructuring (asm_step); dt = 0 picks
+  !> dt = ASM_PARAM_TIME_STEP_FACTOR * l_min. Failures leave the mesh as it
+  !> was; report (optional) says what happened.
+  subroutine mesh_step(self, velocity, dt, params, report, stat, errmsg)
+    class(asm_mesh_t), intent(inout) :: self
+    type(asm_velocity_t), intent(in) :: velocity
+    real(c_double), intent(in) :: dt
+    type(asm_params_t), intent(in), optional :: params
+    type(asm_step_report), intent(out), optional :: report
+    integer, intent(out), optional :: stat
+    character(len=:), allocatable, intent(out), optional :: errmsg
+    character(len=:), allocatable :: msg
+    type(asm_step_report) :: r
+    integer(c_int32_t) :: st
+    r%struct_size = c_sizeof(r)
+    st = asm_step(self%ptr, params_handle(params), velocity%ptr, dt, r)
+    if (present(report)) report = r
+    call finish(st, stat, msg)
+    if (present(errmsg)) errmsg = msg
+  end subroutine mesh_step
+
+  !> Automatic steps until the mesh time is t_end, at most max_steps
+  !> (ASM_E_LIMIT beyond). On a failure the mesh is left after the last
+  !> successful step, and report says how far it got.
+  subroutine mesh_advance(self, velocity, t_end, max_steps, params, report, stat, errmsg)
+    class(asm_mesh_t), intent(inout) :: self
+    type(asm_velocity_t), intent(in) :: velocity
+    real(c_double), intent(in) :: t_end
+    integer, intent(in) :: max_steps
+    type(asm_params_t), intent(in), optional :: params
+    type(asm_step_report), intent(out), optional :: report
+    integer, intent(out), optional :: stat
+    character(len=:), allocatable, intent(out), optional :: errmsg
+    character(len=:), allocatable :: msg
+    type(asm_step_report) :: r
+    integer(c_int32_t) :: st
+    r%struct_size = c_sizeof(r)
+    st = asm_advance(self%ptr, params_handle(params), velocity%ptr, t_end, int(max_steps, c_int64_t), r)
+    if (present(report)) report = r
+    call finish(st, stat, msg)
+    if (present(errmsg)) errmsg = msg
+  end subroutine mesh_advance
+
   ! ========================================================== asm_params_t ==
 
   !> Creates a params object holding the defaults (replacing any held).
@@ -1229,6 +1504,130 @@ contains
     self%ptr = c_null_ptr
     self%owner = c_null_ptr
   end subroutine series_final
+
+  ! ======================================================== asm_velocity_t ==
+
+  !> Replaces the source held by self with p.
+  subroutine adopt_velocity(self, p)
+    class(asm_velocity_t), intent(inout) :: self
+    type(c_ptr), intent(in) :: p
+    call asm_velocity_destroy(self%ptr)
+    self%ptr = p
+    self%owner = velocity_addr(self)
+  end subroutine adopt_velocity
+
+  !> Host linear flow u = u0 + G x (eq. 16), G(i, j) as from
+  !> asmesh_flow_gradient (scale it for a rate); u0 defaults to 0.
+  subroutine velocity_create_linear(self, gradient, u0, stat, errmsg)
+    class(asm_velocity_t), intent(inout) :: self
+    real(c_double), intent(in) :: gradient(3, 3)
+    real(c_double), intent(in), optional :: u0(3)
+    integer, intent(out), optional :: stat
+    character(len=:), allocatable, intent(out), optional :: errmsg
+    character(len=:), allocatable :: msg
+    integer(c_int32_t) :: st
+    type(c_ptr) :: out
+    out = c_null_ptr
+    st = asm_velocity_create_linear(out, row_major(gradient), u0)
+    if (st == ASM_OK) call adopt_velocity(self, out)
+    call finish(st, stat, msg)
+    if (present(errmsg)) errmsg = msg
+  end subroutine velocity_create_linear
+
+  !> Host velocities: fn is a bind(C) function with the interface
+  !> asm_velocity_fn, called once per stage of a step; user_data (c_loc of a
+  !> target) is passed back and must outlive the source. A non-zero return
+  !> (or a non-finite velocity) gives ASM_E_CALLBACK, the mesh unchanged.
+  subroutine velocity_create_callback(self, fn, user_data, stat, errmsg)
+    class(asm_velocity_t), intent(inout) :: self
+    procedure(asm_velocity_fn) :: fn
+    type(c_ptr), intent(in), optional :: user_data
+    integer, intent(out), optional :: stat
+    character(len=:), allocatable, intent(out), optional :: errmsg
+    character(len=:), allocatable :: msg
+    integer(c_int32_t) :: st
+    type(c_ptr) :: out, ud
+    out = c_null_ptr
+    ud = c_null_ptr
+    if (present(user_data)) ud = user_data
+    st = asm_velocity_create_callback(out, c_funloc(fn), ud)
+    if (st == ASM_OK) call adopt_velocity(self, out)
+    call finish(st, stat, msg)
+    if (present(errmsg)) errmsg = msg
+  end subroutine velocity_create_callback
+
+  !> Drops of viscosity ratio lambda (> 0) with constant tension in the
+  !> imposed flow Ca G x (no gradient: no imposed flow), velocities from the
+  !> boundary-integral equation (17).
+  subroutine velocity_create_drops(self, capillary_number, viscosity_ratio, gradient, stat, errmsg)
+    class(asm_velocity_t), intent(inout) :: self
+    real(c_double), intent(in) :: capillary_number, viscosity_ratio
+    real(c_double), intent(in), optional :: gradient(3, 3)
+    integer, intent(out), optional :: stat
+    character(len=:), allocatable, intent(out), optional :: errmsg
+    character(len=:), allocatable :: msg
+    integer(c_int32_t) :: st
+    type(c_ptr) :: out
+    out = c_null_ptr
+    if (present(gradient)) then
+      st = asm_velocity_create_drops(out, row_major(gradient), capillary_number, viscosity_ratio)
+    else
+      st = asm_velocity_create_drops(out, capillary_number=capillary_number, viscosity_ratio=viscosity_ratio)
+    end if
+    if (st == ASM_OK) call adopt_velocity(self, out)
+    call finish(st, stat, msg)
+    if (present(errmsg)) errmsg = msg
+  end subroutine velocity_create_drops
+
+  subroutine velocity_move_from(self, source)
+    class(asm_velocity_t), intent(inout) :: self
+    type(asm_velocity_t), intent(inout) :: source
+    type(c_ptr) :: p
+    if (c_associated(self%ptr, source%ptr)) return
+    p = source%ptr
+    source%ptr = c_null_ptr
+    source%owner = c_null_ptr
+    call adopt_velocity(self, p)
+  end subroutine velocity_move_from
+
+  !> Frees the source. Safe to call again.
+  impure elemental subroutine velocity_destroy(self)
+    class(asm_velocity_t), intent(inout) :: self
+    call asm_velocity_destroy(self%ptr)
+    self%ptr = c_null_ptr
+    self%owner = c_null_ptr
+  end subroutine velocity_destroy
+
+  logical function velocity_is_associated(self)
+    class(asm_velocity_t), intent(in) :: self
+    velocity_is_associated = c_associated(self%ptr)
+  end function velocity_is_associated
+
+  function velocity_handle(self) result(p)
+    class(asm_velocity_t), intent(in) :: self
+    type(c_ptr) :: p
+    p = self%ptr
+  end function velocity_handle
+
+  !> A velocity source cannot be copied (no C clone): assigning a non-empty
+  !> one stops the program. Assigning an empty one destroys lhs.
+  impure elemental subroutine velocity_assign(lhs, rhs)
+    class(asm_velocity_t), intent(inout) :: lhs
+    type(asm_velocity_t), intent(in) :: rhs
+    if (c_associated(rhs%ptr)) &
+      error stop 'asmesh: an asm_velocity_t cannot be copied; use %move_from'
+    call asm_velocity_destroy(lhs%ptr)
+    lhs%ptr = c_null_ptr
+    lhs%owner = c_null_ptr
+  end subroutine velocity_assign
+
+  impure elemental subroutine velocity_final(self)
+    type(asm_velocity_t), intent(inout) :: self
+    if (c_associated(self%ptr) .and. c_associated(self%owner, velocity_addr(self))) &
+      call asm_velocity_destroy(self%ptr)
+    self%ptr = c_null_ptr
+    self%owner = c_null_ptr
+  end subroutine velocity_final
 
   ! ================================================================= misc ==
 

@@ -24,6 +24,8 @@
 !                                           procedure with the abstract interface below)
 !   uint32_t                             -> integer(c_int32_t) (values < 2**31)
 !   const char * result                  -> type(c_ptr) result
+!   struct asm_xxx_report * (may be NULL)-> type(asm_xxx_report), intent(inout), optional
+!                                           (a bind(C) derived type mirroring the struct)
 !
 ! The CTest test fortran.header_sync checks that every function and every
 ! ASM_* integer macro of the header is declared here, with the same value.
@@ -67,7 +69,11 @@ module asmesh_c
   integer(c_int32_t), parameter :: ASM_PARAM_DRACO_BITS = 9
   integer(c_int32_t), parameter :: ASM_PARAM_DRACO_SPEED = 10
   integer(c_int32_t), parameter :: ASM_PARAM_PLY_ASCII = 11
-  integer(c_int32_t), parameter :: ASM_PARAM_COUNT_ = 12
+  integer(c_int32_t), parameter :: ASM_PARAM_TIME_STEP_FACTOR = 12
+  integer(c_int32_t), parameter :: ASM_PARAM_BEM_TOLERANCE = 13
+  integer(c_int32_t), parameter :: ASM_PARAM_BEM_MAX_ITERATIONS = 14
+  integer(c_int32_t), parameter :: ASM_PARAM_NORMAL_VELOCITY = 15
+  integer(c_int32_t), parameter :: ASM_PARAM_COUNT_ = 16
   integer(c_int32_t), parameter :: ASM_PARAM_TYPE_DOUBLE = 1
   integer(c_int32_t), parameter :: ASM_PARAM_TYPE_INT = 2
 
@@ -82,6 +88,84 @@ module asmesh_c
   integer(c_int32_t), parameter :: ASM_FORMAT_PLY = 3
   integer(c_int32_t), parameter :: ASM_FORMAT_VTP = 4
   integer(c_int32_t), parameter :: ASM_FORMAT_DRACO = 5
+
+  ! ---------------------------------------------- restructuring, geometry ---
+  integer(c_int32_t), parameter :: ASM_MAX_LENGTH_SCALES = 8
+  integer(c_int32_t), parameter :: ASM_GEOMETRY_NORMALS = 1
+  integer(c_int32_t), parameter :: ASM_GEOMETRY_CURVATURES = 2
+  integer(c_int32_t), parameter :: ASM_GEOMETRY_MEAN_CURVATURE = 3
+  integer(c_int32_t), parameter :: ASM_GEOMETRY_LENGTH_SCALE = 4
+  integer(c_int32_t), parameter :: ASM_GEOMETRY_DENSITY = 5
+  integer(c_int32_t), parameter :: ASM_GEOMETRY_EDGE_LENGTH = 6
+  integer(c_int32_t), parameter :: ASM_GEOMETRY_GAP = 7
+  integer(c_int32_t), parameter :: ASM_VALENCE_BINS = 16
+
+  ! ----------------------------------------------------------------- flows ---
+  integer(c_int32_t), parameter :: ASM_FLOW_NONE = 0
+  integer(c_int32_t), parameter :: ASM_FLOW_SHEAR = 1
+  integer(c_int32_t), parameter :: ASM_FLOW_AXISYMMETRIC_STRAIN = 2
+  integer(c_int32_t), parameter :: ASM_FLOW_PLANAR_EXTENSION = 3
+
+  ! --------------------------------------------------------------- structs ---
+  ! Mirrors of the header's report structs, component for component (the
+  ! test fortran.header_sync compares names, kinds and order; the tests
+  ! compare c_sizeof and offsets with the C compiler's). struct_size must be
+  ! set to c_sizeof(the variable) before a call; the wrappers do that.
+
+  !> Report of asm_restructure.
+  type, bind(C) :: asm_restructure_report
+    integer(c_size_t) :: struct_size = 0
+    integer(c_int64_t) :: nodes_in = 0
+    integer(c_int64_t) :: nodes_out = 0
+    integer(c_int64_t) :: nodes_added = 0
+    integer(c_int64_t) :: nodes_removed = 0
+    integer(c_int64_t) :: flips = 0
+    integer(c_int64_t) :: relax_iterations = 0
+    integer(c_int32_t) :: passes = 0
+    integer(c_int32_t) :: converged = 0
+    real(c_double) :: energy_before = 0
+    real(c_double) :: energy_after = 0
+    real(c_double) :: max_tension = 0
+    real(c_double) :: max_speed = 0
+    real(c_double) :: target_nodes = 0
+    real(c_double) :: seconds = 0
+  end type asm_restructure_report
+
+  !> Mesh quality of asm_mesh_quality; valence(k + 1) counts nodes of Nc = k.
+  type, bind(C) :: asm_quality
+    integer(c_size_t) :: struct_size = 0
+    integer(c_int64_t) :: vertices = 0
+    integer(c_int64_t) :: triangles = 0
+    real(c_double) :: edge_ratio_mean = 0
+    real(c_double) :: edge_ratio_std = 0
+    real(c_double) :: edge_ratio_min = 0
+    real(c_double) :: edge_ratio_max = 0
+    real(c_double) :: min_angle_deg = 0
+    real(c_double) :: max_angle_deg = 0
+    real(c_double) :: energy = 0
+    real(c_double) :: target_nodes = 0
+    integer(c_int64_t) :: valence(ASM_VALENCE_BINS) = 0
+  end type asm_quality
+
+  !> Report of asm_step / asm_advance.
+  type, bind(C) :: asm_step_report
+    integer(c_size_t) :: struct_size = 0
+    real(c_double) :: time = 0
+    real(c_double) :: dt = 0
+    integer(c_int64_t) :: steps = 0
+    integer(c_int64_t) :: vertices = 0
+    integer(c_int64_t) :: iterations = 0
+    real(c_double) :: residual = 0
+    real(c_double) :: max_speed = 0
+    real(c_double) :: volume = 0
+    integer(c_int64_t) :: nodes_added = 0
+    integer(c_int64_t) :: nodes_removed = 0
+    integer(c_int64_t) :: flips = 0
+    integer(c_int32_t) :: restructure_converged = 0
+    integer(c_int32_t) :: reserved_ = 0
+    real(c_double) :: seconds_velocity = 0
+    real(c_double) :: seconds_restructure = 0
+  end type asm_step_report
 
   ! ------------------------------------------------------------- callbacks ---
   abstract interface
@@ -104,6 +188,34 @@ module asmesh_c
       type(c_ptr), value :: message
       type(c_ptr), value :: user_data
     end subroutine asm_log_fn
+
+    !> asm_length_scale_fn: for the mesh's n vertices xyz(:, i), with unit
+    !> outward normals(:, i) and principal curvatures(:, i) = (kmin, kmax),
+    !> write lengths out_length(i) > 0 (they arrive as +Inf = no bound);
+    !> mesh may be read with the raw asm_mesh_* queries, never changed.
+    !> Return 0, or anything else to abort the call with ASM_E_CALLBACK.
+    function asm_length_scale_fn(out_length, mesh, xyz, normals, curvatures, n, user_data) &
+        result(rc) bind(C)
+      import :: c_int, c_size_t, c_double, c_ptr
+      integer(c_size_t), value :: n
+      real(c_double), intent(inout) :: out_length(n)
+      type(c_ptr), value :: mesh
+      real(c_double), intent(in) :: xyz(3, n), normals(3, n), curvatures(2, n)
+      type(c_ptr), value :: user_data
+      integer(c_int) :: rc
+    end function asm_length_scale_fn
+
+    !> asm_velocity_fn: write the velocities out_u(:, i) at the n points
+    !> xyz(:, i) at time; return 0, or anything else for ASM_E_CALLBACK.
+    function asm_velocity_fn(out_u, xyz, n, time, user_data) result(rc) bind(C)
+      import :: c_int, c_size_t, c_double, c_ptr
+      integer(c_size_t), value :: n
+      real(c_double), intent(out) :: out_u(3, n)
+      real(c_double), intent(in) :: xyz(3, n)
+      real(c_double), value :: time
+      type(c_ptr), value :: user_data
+      integer(c_int) :: rc
+    end function asm_velocity_fn
   end interface
 
   interface
@@ -506,5 +618,142 @@ module asmesh_c
       import :: c_ptr
       type(c_ptr), value :: series
     end subroutine
+
+    ! ------------------------------------------------------- restructuring
+    function asm_mesh_add_length_scale(mesh, fn, user_data) result(r) &
+        bind(C, name="asm_mesh_add_length_scale")
+      import :: c_int32_t, c_ptr, c_funptr
+      type(c_ptr), value :: mesh
+      type(c_funptr), value :: fn
+      type(c_ptr), value :: user_data
+      integer(c_int32_t) :: r
+    end function
+
+    function asm_mesh_clear_length_scales(mesh) result(r) bind(C, name="asm_mesh_clear_length_scales")
+      import :: c_int32_t, c_ptr
+      type(c_ptr), value :: mesh
+      integer(c_int32_t) :: r
+    end function
+
+    function asm_restructure(mesh, params, report) result(r) bind(C, name="asm_restructure")
+      import :: c_int32_t, c_ptr, asm_restructure_report
+      type(c_ptr), value :: mesh
+      type(c_ptr), value :: params
+      type(asm_restructure_report), intent(inout), optional :: report
+      integer(c_int32_t) :: r
+    end function
+
+    function asm_geometry_components(out, quantity) result(r) bind(C, name="asm_geometry_components")
+      import :: c_int32_t
+      integer(c_int32_t), intent(inout) :: out
+      integer(c_int32_t), value :: quantity
+      integer(c_int32_t) :: r
+    end function
+
+    function asm_mesh_geometry(out, capacity, mesh, params, quantity) result(r) &
+        bind(C, name="asm_mesh_geometry")
+      import :: c_int32_t, c_ptr, c_size_t, c_double
+      real(c_double), intent(inout) :: out(*)
+      integer(c_size_t), value :: capacity
+      type(c_ptr), value :: mesh
+      type(c_ptr), value :: params
+      integer(c_int32_t), value :: quantity
+      integer(c_int32_t) :: r
+    end function
+
+    function asm_mesh_quality(out, mesh, params) result(r) bind(C, name="asm_mesh_quality")
+      import :: c_int32_t, c_ptr, asm_quality
+      type(asm_quality), intent(inout) :: out
+      type(c_ptr), value :: mesh
+      type(c_ptr), value :: params
+      integer(c_int32_t) :: r
+    end function
+
+    ! ----------------------------------------------------------- evolution
+    function asm_flow_gradient(out, flow) result(r) bind(C, name="asm_flow_gradient")
+      import :: c_int32_t, c_double
+      real(c_double), intent(inout) :: out(9)
+      integer(c_int32_t), value :: flow
+      integer(c_int32_t) :: r
+    end function
+
+    function asm_velocity_create_linear(out, gradient, u0) result(r) &
+        bind(C, name="asm_velocity_create_linear")
+      import :: c_int32_t, c_ptr, c_double
+      type(c_ptr), intent(inout) :: out
+      real(c_double), intent(in) :: gradient(9)
+      real(c_double), intent(in), optional :: u0(3)
+      integer(c_int32_t) :: r
+    end function
+
+    function asm_velocity_create_callback(out, fn, user_data) result(r) &
+        bind(C, name="asm_velocity_create_callback")
+      import :: c_int32_t, c_ptr, c_funptr
+      type(c_ptr), intent(inout) :: out
+      type(c_funptr), value :: fn
+      type(c_ptr), value :: user_data
+      integer(c_int32_t) :: r
+    end function
+
+    function asm_velocity_create_drops(out, gradient, capillary_number, viscosity_ratio) result(r) &
+        bind(C, name="asm_velocity_create_drops")
+      import :: c_int32_t, c_ptr, c_double
+      type(c_ptr), intent(inout) :: out
+      real(c_double), intent(in), optional :: gradient(9)
+      real(c_double), value :: capillary_number, viscosity_ratio
+      integer(c_int32_t) :: r
+    end function
+
+    subroutine asm_velocity_destroy(velocity) bind(C, name="asm_velocity_destroy")
+      import :: c_ptr
+      type(c_ptr), value :: velocity
+    end subroutine
+
+    function asm_mesh_time(out, mesh) result(r) bind(C, name="asm_mesh_time")
+      import :: c_int32_t, c_ptr, c_double
+      real(c_double), intent(inout) :: out
+      type(c_ptr), value :: mesh
+      integer(c_int32_t) :: r
+    end function
+
+    function asm_mesh_set_time(mesh, time) result(r) bind(C, name="asm_mesh_set_time")
+      import :: c_int32_t, c_ptr, c_double
+      type(c_ptr), value :: mesh
+      real(c_double), value :: time
+      integer(c_int32_t) :: r
+    end function
+
+    function asm_mesh_velocities(out, capacity, mesh, params, velocity) result(r) &
+        bind(C, name="asm_mesh_velocities")
+      import :: c_int32_t, c_ptr, c_size_t, c_double
+      real(c_double), intent(inout) :: out(*)
+      integer(c_size_t), value :: capacity
+      type(c_ptr), value :: mesh
+      type(c_ptr), value :: params
+      type(c_ptr), value :: velocity
+      integer(c_int32_t) :: r
+    end function
+
+    function asm_step(mesh, params, velocity, dt, report) result(r) bind(C, name="asm_step")
+      import :: c_int32_t, c_ptr, c_double, asm_step_report
+      type(c_ptr), value :: mesh
+      type(c_ptr), value :: params
+      type(c_ptr), value :: velocity
+      real(c_double), value :: dt
+      type(asm_step_report), intent(inout), optional :: report
+      integer(c_int32_t) :: r
+    end function
+
+    function asm_advance(mesh, params, velocity, t_end, max_steps, report) result(r) &
+        bind(C, name="asm_advance")
+      import :: c_int32_t, c_int64_t, c_ptr, c_double, asm_step_report
+      type(c_ptr), value :: mesh
+      type(c_ptr), value :: params
+      type(c_ptr), value :: velocity
+      real(c_double), value :: t_end
+      integer(c_int64_t), value :: max_steps
+      type(asm_step_report), intent(inout), optional :: report
+      integer(c_int32_t) :: r
+    end function
   end interface
 end module asmesh_c

@@ -254,7 +254,9 @@ ASM_API asm_status asm_mesh_clone(asm_mesh **out, const asm_mesh *mesh);
 /** Merges the surfaces of b into a copy of a (several drops in one mesh).
  *  Fields present in both with the same components are kept (with a's
  *  flags), others dropped (each logged at ASM_LOG_WARNING); on a metadata key
- *  present in both, a's value wins. */
+ *  present in both, a's value wins. The result holds both meshes'
+ *  length-scale callbacks, a's first (ASM_E_LIMIT if together more than
+ *  ASM_MAX_LENGTH_SCALES), and a's time. */
 ASM_API asm_status asm_mesh_merge(asm_mesh **out, const asm_mesh *a,
                                   const asm_mesh *b);
 
@@ -436,16 +438,22 @@ ASM_API void asm_series_destroy(asm_series *series);
  * User length-scale callback: one of the L_k of eq. (5), L = min(L0, L1, L2,
  * user ...). Called with the mesh's n current vertices: positions xyz
  * (3 n), unit outward normals (3 n) and principal curvatures (2 n: kmin, kmax
- * per vertex) from the local parabolic fits; `mesh` may be read with the
+ * per vertex) from the local parabolic fits (the values asm_mesh_geometry
+ * gives for ASM_GEOMETRY_NORMALS / _CURVATURES; at a vertex whose fit fails,
+ * the area-weighted normal and curvatures 0); `mesh` may be read with the
  * const asm_mesh_* functions (e.g. asm_mesh_field_get for a membrane-strain
  * or surfactant field), never modified. Writes n lengths into out_length,
  * which arrives filled with +INFINITY (= no bound at that vertex). Each must
  * be > 0 and not NaN. Returns 0 on success; any other value aborts the
- * calling function with ASM_E_CALLBACK, the mesh unchanged.
+ * calling function with ASM_E_CALLBACK, the mesh unchanged. With several
+ * callbacks L is the minimum over all of them; they are called in the order
+ * they were added, and the first failure stops the call.
  *
- * Called once per asm_restructure (and per asm_mesh_geometry of a length
- * quantity), before any node moves, always on the thread that called the
- * library -- never from an OpenMP worker thread.
+ * Called once per asm_restructure (and per asm_mesh_quality and
+ * asm_mesh_geometry of LENGTH_SCALE, DENSITY or EDGE_LENGTH), before any
+ * node moves, always on the thread that called the library -- never from an
+ * OpenMP worker thread. The lengths are taken at the input's nodes and
+ * interpolated over the surface during the restructuring.
  */
 typedef int (*asm_length_scale_fn)(double *out_length, const asm_mesh *mesh,
                                    const double *xyz, const double *normals,
@@ -470,8 +478,11 @@ ASM_API asm_status asm_mesh_clear_length_scales(asm_mesh *mesh);
 
 /**
  * Report of asm_restructure. Set struct_size = sizeof(asm_restructure_report)
- * before the call; the library fills at most struct_size bytes, so a host
- * compiled against an older, shorter struct keeps working.
+ * before the call; the library fills at most struct_size bytes (and leaves
+ * struct_size itself as it was), so a host compiled against an older,
+ * shorter struct keeps working. struct_size below sizeof(size_t) or above
+ * 65536 is refused with ASM_E_INVALID_ARGUMENT before anything changes.
+ * nodes_out = nodes_in + nodes_added - nodes_removed.
  */
 typedef struct asm_restructure_report {
   size_t struct_size;
@@ -479,15 +490,15 @@ typedef struct asm_restructure_report {
   int64_t nodes_out;        /**< vertices after */
   int64_t nodes_added;      /**< by three-node additions (Fig. 10) and repair */
   int64_t nodes_removed;    /**< by one-node subtractions (Fig. 11) and repair */
-  int64_t flips;            /**< reconnections (A.1) */
+  int64_t flips;            /**< reconnections (A.1), valence clean-up and repair flips */
   int64_t relax_iterations; /**< relaxation steps of eq. (9), global + local */
-  int32_t passes;           /**< restructuring passes */
+  int32_t passes;           /**< restructuring passes (both phases, docs/remesher.md) */
   int32_t converged;        /**< 1 if (11), (12) and (A.1) hold everywhere */
   double energy_before;     /**< mesh energy eq. (1) of the input */
   double energy_after;      /**< mesh energy eq. (1) of the output */
   double max_tension;       /**< max over edges of |l / l0 - 1| at the end */
   double max_speed;         /**< max relaxation speed |xdot| of eq. (11) at the end */
-  double target_nodes;      /**< integral of rho0 over the output (eq. 14) */
+  double target_nodes;      /**< integral of rho0 over the output (eq. 14; rho0 of the input's surface) */
   double seconds;           /**< wall-clock time of the call */
 } asm_restructure_report;
 
@@ -500,7 +511,9 @@ typedef struct asm_restructure_report {
  * Input with nodes of Nc < 5 or poor angles is repaired first. Fields are
  * interpolated at new nodes; ASM_FIELD_CONSERVED fields keep their surface
  * integral. Parameters: ALPHA, MAX_LENGTH, EPSILON, RELAX_STEP,
- * GAP_COEFFICIENT, MAX_PASSES, MAX_THREADS, MAX_VERTICES. report may be NULL.
+ * GAP_COEFFICIENT, MAX_PASSES, MAX_THREADS, MAX_VERTICES. report may be NULL;
+ * it is written on success and on ASM_E_NOT_CONVERGED only. The velocities
+ * asm_step keeps for its next warm start are interpolated to the new nodes.
  *
  * Errors (mesh unchanged): ASM_E_INVALID_ARGUMENT, ASM_E_CALLBACK (a callback
  * failed or returned a length <= 0 or NaN; the message names the vertex),
@@ -527,8 +540,14 @@ ASM_API asm_status asm_geometry_components(int32_t *out, int32_t quantity);
 /**
  * Computes a per-vertex quantity (ASM_GEOMETRY_*) from the local parabolic
  * fits into out (vertex-major); capacity counts doubles and must be at least
- * vertices * components. Length quantities use the params (ALPHA,
- * MAX_LENGTH, GAP_COEFFICIENT) and call the mesh's length-scale callbacks.
+ * vertices * components. NORMALS, CURVATURES and MEAN_CURVATURE are what the
+ * length-scale callbacks see (at a vertex whose fit fails: the area-weighted
+ * normal and curvature 0). LENGTH_SCALE, DENSITY and EDGE_LENGTH are what
+ * asm_restructure would use on this mesh: they take ALPHA, MAX_LENGTH and
+ * GAP_COEFFICIENT from the params, call the mesh's length-scale callbacks,
+ * and fail with ASM_E_INVALID_MESH (naming the vertex) where a fit fails.
+ * GAP does not depend on GAP_COEFFICIENT and calls no callback. On failure
+ * out is untouched.
  */
 ASM_API asm_status asm_mesh_geometry(double *out, size_t capacity,
                                      const asm_mesh *mesh,
@@ -539,14 +558,17 @@ ASM_API asm_status asm_mesh_geometry(double *out, size_t capacity,
  *  bin counts Nc >= ASM_VALENCE_BINS - 1. */
 #define ASM_VALENCE_BINS 16
 
-/** Mesh quality against the optimal edge lengths of the params' alpha. Set
- *  struct_size = sizeof(asm_quality) before the call. */
+/** Mesh quality against the optimal edge lengths of the params' alpha
+ *  (ALPHA, MAX_LENGTH, GAP_COEFFICIENT and the callbacks, as for
+ *  ASM_GEOMETRY_EDGE_LENGTH: the targets of the mesh's own fitted surface).
+ *  Set struct_size = sizeof(asm_quality) before the call; as for
+ *  asm_restructure_report, at most struct_size bytes are written. */
 typedef struct asm_quality {
   size_t struct_size;
   int64_t vertices;
   int64_t triangles;
   double edge_ratio_mean; /**< mean over edges of l / l0 (A.5) */
-  double edge_ratio_std;  /**< standard deviation of l / l0 */
+  double edge_ratio_std;  /**< standard deviation of l / l0 (over all edges, divided by their number) */
   double edge_ratio_min;
   double edge_ratio_max;
   double min_angle_deg;   /**< smallest triangle angle */
@@ -557,7 +579,7 @@ typedef struct asm_quality {
 } asm_quality;
 
 /** Measures the mesh's quality (see asm_quality). Calls the length-scale
- *  callbacks. */
+ *  callbacks once. Fails as asm_mesh_geometry for LENGTH_SCALE. */
 ASM_API asm_status asm_mesh_quality(asm_quality *out, const asm_mesh *mesh,
                                     const asm_params *params);
 

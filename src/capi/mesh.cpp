@@ -154,7 +154,17 @@ ASM_API asm_status asm_mesh_merge(asm_mesh** out, const asm_mesh* a, const asm_m
     for (const auto& kv : db.metadata) da.metadata.emplace(kv.first, kv.second);
     const size_t cap =
         static_cast<size_t>(asmesh::default_params().get_int(ASM_PARAM_MAX_VERTICES));
-    *out = new asm_mesh{asmesh::SurfaceMesh::from_data(std::move(da), cap)};
+    // Both meshes' length-scale callbacks (a's first); the time is a's.
+    if (a->length_scales.size() + b->length_scales.size() > ASM_MAX_LENGTH_SCALES)
+      fail(ASM_E_LIMIT, "a holds ", a->length_scales.size(), " and b ", b->length_scales.size(),
+           " length-scale callbacks: more than ASM_MAX_LENGTH_SCALES = ", ASM_MAX_LENGTH_SCALES,
+           " together");
+    std::vector<asm_length_scale_entry> scales = a->length_scales;
+    scales.insert(scales.end(), b->length_scales.begin(), b->length_scales.end());
+    auto* m = new asm_mesh{asmesh::SurfaceMesh::from_data(std::move(da), cap)};
+    m->length_scales = std::move(scales);
+    m->time = a->time;
+    *out = m;
   });
 }
 

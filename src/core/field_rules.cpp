@@ -23,9 +23,32 @@ std::string name_problem(const std::string& name, bool allow_reserved) {
   return "";
 }
 
+namespace {
+
+// An invalid name as it may appear in a message: non-printable bytes as
+// \xNN, at most 64 characters (names come from files too).
+std::string shown(const std::string& name) {
+  static const char hex[] = "0123456789abcdef";
+  std::string out;
+  for (std::size_t i = 0; i < name.size() && i < 64; ++i) {
+    const unsigned char c = static_cast<unsigned char>(name[i]);
+    if (c >= 0x20 && c < 0x7f) {
+      out += static_cast<char>(c);
+    } else {
+      out += "\\x";
+      out += hex[c >> 4];
+      out += hex[c & 15];
+    }
+  }
+  if (name.size() > 64) out += "...";
+  return out;
+}
+
+}  // namespace
+
 void check_field(const FieldData& f, std::size_t n_vertices) {
   const std::string why = name_problem(f.name, true);
-  if (!why.empty()) fail(ASM_E_INVALID_MESH, "field '", f.name, "': ", why);
+  if (!why.empty()) fail(ASM_E_INVALID_MESH, "field '", shown(f.name), "': ", why);
   if (f.components < 1 || f.components > kMaxFieldComponents)
     fail(ASM_E_INVALID_MESH, "field '", f.name, "' has ", f.components,
          " components (allowed 1..16)");

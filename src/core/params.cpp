@@ -32,12 +32,21 @@ constexpr ParamSpec kSpecs[] = {
      "Draco encoder speed: 0 = best compression, 10 = fastest"},
     {ASM_PARAM_PLY_ASCII, "ply_ascii", ASM_PARAM_TYPE_INT, 0, 0, 1,
      "1 = write PLY as ASCII, 0 = binary little-endian"},
-    {ASM_PARAM_TIME_STEP_FACTOR, "time_step_factor", ASM_PARAM_TYPE_DOUBLE, 0.1, 1e-6, 10.0,
-     "C of the automatic time step dt = C l_min (Sec. 4.1.1), in units of mu/sigma"},
+    // Time stepping (docs/evolve.md has the measurements behind these).
+    // C = 0.5: explicit Heun on the capillary problem is stable up to
+    // C ~ 2 (1 + lambda) (measured: 2.25 at lambda = 0.01, 2 to 2.5 at 0.1, 4
+    // at 1, 24 at 10), so 0.5 keeps a factor 4 at any lambda; its time error
+    // (0.04 % in a relaxation rate) is far below the O(1/N) spatial error.
+    {ASM_PARAM_TIME_STEP_FACTOR, "time_step_factor", ASM_PARAM_TYPE_DOUBLE, 0.5, 1e-6, 100.0,
+     "C of the automatic time step dt = C l_min (Sec. 4.1.1), in units of mu/sigma; stable "
+     "up to about 2 (1 + lambda)"},
     {ASM_PARAM_BEM_TOLERANCE, "bem_tolerance", ASM_PARAM_TYPE_DOUBLE, 1e-8, 1e-15, 0.1,
      "relative residual at which the drop solver's iteration stops"},
     {ASM_PARAM_BEM_MAX_ITERATIONS, "bem_max_iterations", ASM_PARAM_TYPE_INT, 200, 1, 1e5,
      "cap on the drop solver's iterations per velocity evaluation"},
+    // Normal velocity by default: the shape evolves the same, and in shear
+    // the remesher then does about 25 % fewer additions, 40 % fewer removals
+    // and half the flips (tank-treading no longer drags the nodes around).
     {ASM_PARAM_NORMAL_VELOCITY, "normal_velocity", ASM_PARAM_TYPE_INT, 1, 0, 1,
      "1 = asm_step moves nodes with the normal velocity component only; 0 = full velocity"},
 };

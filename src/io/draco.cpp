@@ -449,7 +449,7 @@ MeshData decode(const void* data, std::size_t size, const ReadLimits& limits,
     FieldData field;
     if (!attribute_name(id, field.name))
       field.name = "generic_" + std::to_string(a.unique_id());
-    const std::string what = "attribute '" + field.name + "'";
+    const std::string what = "attribute " + quoted(field.name);
     field.components = a.num_components();
     if (field.components < 1 || field.components > 16)
       fail(ASM_E_FORMAT, where, ": ", what, " has ", field.components,
@@ -481,6 +481,8 @@ MeshData decode(const void* data, std::size_t size, const ReadLimits& limits,
       } else if (value.find('\0') != std::string::npos) {
         continue;  // a binary entry of another tool: not a string
       }
+      // Nor can a key with a zero byte be a C string (the C API's).
+      if (key.empty() || key.find('\0') != std::string::npos) continue;
       mesh.metadata[key] = std::move(value);
     }
   }

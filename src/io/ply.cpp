@@ -126,18 +126,26 @@ void parse_asmesh_comment(std::string_view rest, Header& h,
     fc.name = decode_or_fail(token, path, line);
     if (!next_token(rest, token) || !parse_int(token, fc.components) ||
         fc.components < 1 || fc.components > 16)
-      fail_at_line(path, line, "asmesh field comment for '", fc.name,
-                   "': components must be an integer 1..16");
+      fail_at_line(path, line, "asmesh field comment for ", quoted(fc.name),
+                   ": components must be an integer 1..16");
     if (!next_token(rest, token) || !parse_int(token, fc.flags))
-      fail_at_line(path, line, "asmesh field comment for '", fc.name,
-                   "': flags must be a non-negative integer");
+      fail_at_line(path, line, "asmesh field comment for ", quoted(fc.name),
+                   ": flags must be a non-negative integer");
     h.fields.push_back(std::move(fc));
   } else if (kind == "meta") {
     if (!next_token(rest, token))
       fail_at_line(path, line, "asmesh meta comment has no key");
     std::string key = decode_or_fail(token, path, line);
+    // The C API hands keys and values out as C strings: a zero byte (raw
+    // or %00) would cut them short.
+    if (key.find('\0') != std::string::npos)
+      fail_at_line(path, line, "asmesh meta comment: key ", quoted(key),
+                   " contains a zero byte");
     std::string value;
     if (next_token(rest, token)) value = decode_or_fail(token, path, line);
+    if (value.find('\0') != std::string::npos)
+      fail_at_line(path, line, "asmesh meta comment: the value of ", quoted(key),
+                   " contains a zero byte");
     h.metadata[std::move(key)] = std::move(value);
   }
   // Other asmesh comments (from later versions) are ignored.
@@ -188,7 +196,7 @@ Header parse_header(const std::string& data, const std::string& path) {
         fail_at_line(path, ln, "element line has no name");
       e.name = std::string(token);
       if (!next_token(line, token) || !parse_int(token, e.count))
-        fail_at_line(path, ln, "element '", e.name, "': count ",
+        fail_at_line(path, ln, "element ", quoted(e.name), ": count ",
                      quoted(token), " is not a non-negative integer");
       h.elements.push_back(std::move(e));
     } else if (keyword == "property") {
@@ -232,7 +240,7 @@ Header parse_header(const std::string& data, const std::string& path) {
 std::string element_noun(const Element& e) {
   if (e.name == "vertex") return "vertices";
   if (e.name == "face") return "faces";
-  return "'" + e.name + "' elements";
+  return quoted(e.name) + " elements";
 }
 
 // Before anything is allocated: every element's records must fit in what
@@ -317,8 +325,8 @@ class BinaryBody {
     value_pos_ = pos_;
     if (n > size_ - pos_)
       fail(ASM_E_FORMAT, path_, ": truncated binary data at byte offset ",
-           pos_, ": ", e.name, " ", record, " property '", p.name,
-           "' needs ", n, " bytes, but the file ends after ", size_ - pos_);
+           pos_, ": ", printable(e.name), " ", record, " property ", quoted(p.name),
+           " needs ", n, " bytes, but the file ends after ", size_ - pos_);
   }
   // A whole element of fixed-size records at once.
   void need_records(std::uint64_t count, std::uint64_t record_size,
@@ -328,7 +336,7 @@ class BinaryBody {
     if (count > have / record_size) {
       const std::uint64_t whole = have / record_size;
       fail(ASM_E_FORMAT, path_, ": truncated binary data at byte offset ",
-           pos_ + whole * record_size, ": ", e.name, " ", whole, " of ",
+           pos_ + whole * record_size, ": ", printable(e.name), " ", whole, " of ",
            count, " is incomplete (", record_size, " bytes each)");
     }
   }
@@ -400,14 +408,14 @@ class AsciiBody {
     if (is_integer(t)) {
       std::int64_t v = 0;
       if (!parse_int(tok, v))
-        fail(ASM_E_FORMAT, where(), ": ", e.name, " ", record, " property '",
-             p.name, "': ", quoted(tok), " is not an integer");
+        fail(ASM_E_FORMAT, where(), ": ", printable(e.name), " ", record, " property ",
+             quoted(p.name), ": ", quoted(tok), " is not an integer");
       return static_cast<double>(v);
     }
     double v = 0;
     if (!parse_double(tok, v))
-      fail(ASM_E_FORMAT, where(), ": ", e.name, " ", record, " property '",
-           p.name, "': ", quoted(tok), " is not a number");
+      fail(ASM_E_FORMAT, where(), ": ", printable(e.name), " ", record, " property ",
+           quoted(p.name), ": ", quoted(tok), " is not a number");
     return v;
   }
 
@@ -416,8 +424,8 @@ class AsciiBody {
     const std::string_view tok = token(e, record, p);
     std::int64_t v = 0;
     if (!parse_int(tok, v))
-      fail(ASM_E_FORMAT, where(), ": ", e.name, " ", record, " property '",
-           p.name, "': ", quoted(tok), " is not an integer");
+      fail(ASM_E_FORMAT, where(), ": ", printable(e.name), " ", record, " property ",
+           quoted(p.name), ": ", quoted(tok), " is not an integer");
     return v;
   }
 
@@ -441,8 +449,8 @@ class AsciiBody {
     }
     token_line_ = line_;
     if (p_ == end_)
-      fail(ASM_E_FORMAT, path_, ":", line_, ": file ends in ", e.name, " ",
-           record, " (property '", p.name, "')");
+      fail(ASM_E_FORMAT, path_, ":", line_, ": file ends in ", printable(e.name), " ",
+           record, " (property ", quoted(p.name), ")");
     const char* start = p_;
     while (p_ < end_ && *p_ != '\n' && !is_space(*p_)) ++p_;
     return std::string_view(start, static_cast<std::size_t>(p_ - start));
@@ -536,11 +544,11 @@ void read_body(Body& body, const Header& h, const Plan& plan, MeshData& mesh,
         body.need(type_size(p.count_type), e, r, p);
         const std::int64_t n = scalar_int(body, p.count_type, p, e, r);
         if (n < 0)
-          fail(ASM_E_FORMAT, body.where(), ": ", e.name, " ", r,
-               " property '", p.name, "': negative list count ", n);
+          fail(ASM_E_FORMAT, body.where(), ": ", printable(e.name), " ", r,
+               " property ", quoted(p.name), ": negative list count ", n);
         if (static_cast<std::uint64_t>(n) > body.remaining())
-          fail(ASM_E_FORMAT, body.where(), ": ", e.name, " ", r,
-               " property '", p.name, "': list count ", n,
+          fail(ASM_E_FORMAT, body.where(), ": ", printable(e.name), " ", r,
+               " property ", quoted(p.name), ": list count ", n,
                " exceeds the data left in the file");
         body.need(static_cast<std::uint64_t>(n) * type_size(p.type), e, r, p);
         if (!(is_face && i == plan.face_list)) {
@@ -621,13 +629,13 @@ void plan_fields(const Header& h, Plan& plan, MeshData& mesh,
           fc.components == 1 ? fc.name : fc.name + "_" + std::to_string(c);
       const auto it = by_name.find(pname);
       if (it == by_name.end() || taken(it->second))
-        fail_at_line(path, fc.line, "field '", fc.name,
-                     "' is declared, but element 'vertex' has no free scalar "
-                     "property '", pname, "'");
+        fail_at_line(path, fc.line, "field ", quoted(fc.name),
+                     " is declared, but element 'vertex' has no free scalar "
+                     "property ", quoted(pname));
       p.props.push_back(it->second);
     }
     if (names.count(fc.name))
-      fail_at_line(path, fc.line, "field '", fc.name, "' is declared twice");
+      fail_at_line(path, fc.line, "field ", quoted(fc.name), " is declared twice");
     p.first = *std::min_element(p.props.begin(), p.props.end());
     claim(std::move(p));
   }
@@ -688,11 +696,10 @@ MeshData read_ply(const std::string& path, const ReadLimits& limits) {
       const Property& p = plan.face->props[i];
       if (p.name != name) continue;
       if (!p.list)
-        fail_at_line(path, p.line, "face property '", p.name,
-                     "' is not a list");
+        fail_at_line(path, p.line, "face property ", quoted(p.name), " is not a list");
       if (!is_integer(p.type))
-        fail_at_line(path, p.line, "face property '", p.name,
-                     "' does not hold integers");
+        fail_at_line(path, p.line, "face property ", quoted(p.name),
+                     " does not hold integers");
       plan.face_list = i;
       found = true;
     }

@@ -264,10 +264,11 @@ inline std::string_view strip_comment(std::string_view line) {
   return hash == std::string_view::npos ? line : line.substr(0, hash);
 }
 
-/// A token for an error message: quoted, at most 40 characters, with
-/// non-printable bytes as \xNN.
-inline std::string quoted(std::string_view token) {
-  std::string out = "'";
+/// Text from a file for an error message: at most 40 characters, with
+/// non-printable bytes as \xNN (a hostile file must not put control
+/// characters or megabytes into a host's log).
+inline std::string printable(std::string_view token) {
+  std::string out;
   const std::size_t n = token.size() < 40 ? token.size() : 40;
   for (std::size_t i = 0; i < n; ++i) {
     const unsigned char c = static_cast<unsigned char>(token[i]);
@@ -281,9 +282,11 @@ inline std::string quoted(std::string_view token) {
     }
   }
   if (n < token.size()) out += "...";
-  out += "'";
   return out;
 }
+
+/// A token for an error message: printable(token) in single quotes.
+inline std::string quoted(std::string_view token) { return "'" + printable(token) + "'"; }
 
 /// Throws ASM_E_FORMAT "path:line: message".
 template <class... Parts>

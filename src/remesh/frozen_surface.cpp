@@ -9,6 +9,10 @@ namespace asmesh {
 
 namespace {
 
+// How far outside (in barycentric units) the best triangle of the nearest
+// vertex's star may be before the neighbours' stars are searched too.
+constexpr double kOutside = 1e-2;
+
 // Barycentric coordinates of the projection of p onto the plane of (a, b, c).
 Vec3 barycentric(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
   const Vec3 n = (b - a).cross(c - a);
@@ -41,9 +45,9 @@ void FrozenSurface::best_face_around(index_t v, const Vec3& p, SurfaceLocation& 
                                      double& score) const {
   mesh_.for_each_outgoing(v, [&](index_t h) {
     const index_t f = SurfaceMesh::face_of(h);
-    const Vec3 b = barycentric(p, mesh_.position(mesh_.corner(f, 0)),
-                               mesh_.position(mesh_.corner(f, 1)),
-                               mesh_.position(mesh_.corner(f, 2)));
+    const Vec3 b =
+        barycentric(p, mesh_.position(mesh_.corner(f, 0)), mesh_.position(mesh_.corner(f, 1)),
+                    mesh_.position(mesh_.corner(f, 2)));
     const double s = b.minCoeff();
     if (s > score) {
       score = s;
@@ -76,9 +80,11 @@ SurfaceLocation FrozenSurface::locate(const Vec3& p, index_t hint) const {
   loc.vertex = v;
   double score = -1e300;
   best_face_around(v, p, loc, score);
-  if (score < -1e-9) {
-    // p projects outside the star of its nearest vertex (non-Delaunay input):
-    // try the stars of its neighbours too.
+  if (score < -kOutside) {
+    // p projects well outside the star of its nearest vertex (non-Delaunay
+    // input): try the stars of its neighbours too. (Slightly outside is the
+    // rule next to a convex vertex, where the point lies above the vertex
+    // and every face plane tilts away: the clamp below handles that.)
     mesh_.for_each_outgoing(v, [&](index_t h) { best_face_around(mesh_.to(h), p, loc, score); });
   }
   // Clamp to the triangle (points slightly outside get its nearest edge).
@@ -104,7 +110,16 @@ SurfacePoint FrozenSurface::project(const Vec3& p, index_t hint) const {
     out.point = q;
     out.normal = n.normalized();
     if (round == 0) {
-      // Re-blend only if q lies over another triangle than p.
+      // Re-blend only if q lies over another triangle than p. (q over p's
+      // triangle -- the usual case -- needs no walk.)
+      const index_t f = loc.face;
+      const Vec3 bq =
+          barycentric(q, mesh_.position(mesh_.corner(f, 0)), mesh_.position(mesh_.corner(f, 1)),
+                      mesh_.position(mesh_.corner(f, 2)));
+      if (bq.minCoeff() >= 0) {
+        loc.bary = bq;
+        break;
+      }
       const SurfaceLocation again = locate(q, loc.vertex);
       if (again.face == loc.face) {
         loc = again;
@@ -127,7 +142,8 @@ double FrozenSurface::interpolate(const std::vector<double>& values, int compone
   double s = 0;
   for (int k = 0; k < 3; ++k) {
     const std::size_t v = static_cast<std::size_t>(mesh_.corner(loc.face, k));
-    s += loc.bary[k] * values[v * static_cast<std::size_t>(components) + static_cast<std::size_t>(c)];
+    s += loc.bary[k] *
+         values[v * static_cast<std::size_t>(components) + static_cast<std::size_t>(c)];
   }
   return s;
 }

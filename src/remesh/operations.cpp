@@ -40,14 +40,58 @@ void settle(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeState& state, Ta
 
 }  // namespace
 
-long add_nodes(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeState& state, Targets& targets,
-               const TopologyOptions& opt, OperationScratch& s) {
-  s.candidates.clear();
-  for (index_t f = 0; f < mesh.face_slots(); ++f) {
-    if (mesh.face_deleted(f) || !(targets.A0[f] > 0)) continue;
-    const double ratio = mesh.face_area(f) / targets.A0[f];
-    if (ratio > opt.add_prefilter) s.candidates.emplace_back(-ratio, f);
+void begin_operations(const SurfaceMesh& mesh, OperationScratch& s) {
+  s.lock.resize(static_cast<std::size_t>(mesh.vertex_slots()) + 1024, 0);
+  if (++s.lock_stamp == 0) {
+    std::fill(s.lock.begin(), s.lock.end(), 0);
+    s.lock_stamp = 1;
   }
+}
+
+void operation_candidates(const SurfaceMesh& mesh, Activity& act, OperationScratch& s,
+                          std::vector<index_t>& nodes) {
+  act.scan.take(mesh, s.scan);
+  nodes.clear();
+  if (4 * static_cast<index_t>(s.scan.size()) > mesh.vertex_count()) {
+    for (index_t v = 0; v < mesh.vertex_slots(); ++v)
+      if (!mesh.vertex_deleted(v)) nodes.push_back(v);
+    return;
+  }
+  // A subtraction region is the polygon about v and two more rings (A.1.2):
+  // v's count depends on every node within three rings of it.
+  collect_rings(mesh, s.scan, 3, nodes, s.marks);
+  std::sort(nodes.begin(), nodes.end());
+}
+
+namespace {
+
+bool locked(const OperationScratch& s, index_t v) {
+  return static_cast<std::size_t>(v) < s.lock.size() && s.lock[v] == s.lock_stamp;
+}
+
+void lock(OperationScratch& s, index_t v) {
+  if (static_cast<std::size_t>(v) >= s.lock.size())
+    s.lock.resize(static_cast<std::size_t>(v) + 1024, 0);
+  s.lock[v] = s.lock_stamp;
+}
+
+}  // namespace
+
+long add_nodes(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeState& state, Targets& targets,
+               const TopologyOptions& opt, OperationScratch& s, Activity& act,
+               const std::vector<index_t>& nodes) {
+  sync_targets(mesh, state.rho0, targets, act, s.marks, s.refresh);
+  s.candidates.clear();
+  s.marks.begin(mesh.vertex_slots(), mesh.face_slots());
+  for (const index_t v : nodes)
+    mesh.for_each_outgoing(v, [&](index_t h) {
+      const index_t f = SurfaceMesh::face_of(h);
+      if (s.marks.face(f)) return;
+      s.marks.mark_face(f);
+      if (!(targets.A0[f] > 0)) return;
+      const double ratio = mesh.face_area(f) / targets.A0[f];
+      if (ratio > opt.add_prefilter) s.candidates.emplace_back(-ratio, f);
+    });
   std::sort(s.candidates.begin(), s.candidates.end());  // most under-resolved first
   long added = 0;
   for (const auto& c : s.candidates) {
@@ -55,6 +99,10 @@ long add_nodes(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeState& state,
     if (mesh.face_deleted(f)) continue;
     if (mesh.vertex_count() + 3 > opt.max_vertices) break;
     s.seeds.assign({mesh.corner(f, 0), mesh.corner(f, 1), mesh.corner(f, 2)});
+    if (locked(s, s.seeds[0]) || locked(s, s.seeds[1]) || locked(s, s.seeds[2])) {
+      for (const index_t v : s.seeds) act.scan.add(v);  // counted again next pass
+      continue;
+    }
     region_of(mesh, s);
     const RegionCount rc = count_region(mesh, targets, s.region, s.marks);
     if (!(rc.n0 - rc.n > opt.add_threshold)) continue;  // eq. (12), dN = 3
@@ -77,13 +125,16 @@ long add_nodes(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeState& state,
     state.resize(mesh.vertex_slots());
     for (int k = 0; k < 3; ++k) state.sample(mid[k], sp[k]);
     added += 3;
-    // Targets around the changed faces, then relax S_loc with the new nodes.
     s.seeds.insert(s.seeds.end(), {w[0], w[1], w[2], mid[0], mid[1], mid[2]});
-    s.region.insert(s.region.end(), mid.begin(), mid.end());
-    // Reconnect the region first (A.1), so that the local relaxation does not
-    // work against the non-Delaunay triangles Fig. 10 can leave.
-    reconnect_local(mesh, state, s.region, opt.reconnect);
-    settle(mesh, frozen, state, targets, opt, s);
+    for (const index_t v : s.seeds) {
+      lock(s, v);
+      act.touch(v);
+    }
+    // Reconnect the neighbourhood (A.1), so that the relaxation does not work
+    // against the non-Delaunay triangles Fig. 10 can leave; then the targets
+    // there, for the counts of the next candidates.
+    reconnect_active(mesh, state, act, opt.reconnect);
+    sync_targets(mesh, state.rho0, targets, act, s.marks, s.refresh);
   }
   return added;
 }
@@ -144,10 +195,12 @@ bool best_fill(const SurfaceMesh& mesh, index_t v, const Vec3& normal,
   return true;
 }
 
-long subtract_nodes(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeState& state,
-                    Targets& targets, const TopologyOptions& opt, OperationScratch& s) {
+long subtract_nodes(SurfaceMesh& mesh, const FrozenSurface& /*frozen*/, NodeState& state,
+                    Targets& targets, const TopologyOptions& opt, OperationScratch& s,
+                    Activity& act, const std::vector<index_t>& nodes) {
+  sync_targets(mesh, state.rho0, targets, act, s.marks, s.refresh);
   s.candidates.clear();
-  for (index_t v = 0; v < mesh.vertex_slots(); ++v) {
+  for (const index_t v : nodes) {
     if (mesh.vertex_deleted(v)) continue;
     const int nc = mesh.valence(v);
     if (nc < opt.reconnect.min_valence || nc > 7) continue;
@@ -164,6 +217,10 @@ long subtract_nodes(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeState& s
     if (mesh.vertex_deleted(v)) continue;
     const int nc = mesh.valence(v);
     if (nc < opt.reconnect.min_valence || nc > 7) continue;
+    if (locked(s, v)) {
+      act.scan.add(v);  // counted again next pass
+      continue;
+    }
     mesh.one_ring(v, s.ring);
     s.seeds = s.ring;
     region_of(mesh, s);  // the polygon and its first and second neighbours (A.1.2)
@@ -175,7 +232,11 @@ long subtract_nodes(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeState& s
       continue;
     }
     ++removed;
-    settle(mesh, frozen, state, targets, opt, s);
+    for (const index_t u : s.ring) {
+      act.touch(u);
+      mesh.for_each_outgoing(u, [&](index_t h) { lock(s, mesh.to(h)); });
+    }
+    sync_targets(mesh, state.rho0, targets, act, s.marks, s.refresh);
   }
   return removed;
 }

@@ -1,5 +1,14 @@
-// Node addition and subtraction (eq. 12-13, A.1.2, Fig. 10-11), each
-// followed by local relaxation of its region S_loc (A.1.1).
+// Node addition and subtraction (eq. 12-13, A.1.2, Fig. 10-11).
+//
+// Batched (docs/remesher.md, "O(N): work lists"): within one pass the
+// operations are decided one after the other on live counts (targets are
+// refreshed after each), but none is followed by its own local relaxation;
+// instead every operation locks its footprint (the nodes whose stars it
+// changes) for the rest of the pass, so the operations of a pass act on
+// independent neighbourhoods, and the pass's next relaxation (relax_active)
+// relaxes all changed regions together. Candidates are only those whose
+// region can have changed since they were last counted (activity.scan);
+// one skipped for a lock is counted again in the next pass.
 //
 // Criterion (12), |n - n0| <~ dN, is made precise by two thresholds
 // (docs/remesher.md for their choice and measurements): three nodes are
@@ -7,6 +16,7 @@
 // n - n0 > sub_threshold, with n, n0 from eq. (A.6)-(A.7).
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "core/surface_mesh.hpp"
@@ -27,7 +37,7 @@ struct TopologyOptions {
   double add_prefilter = 1.05;
   double sub_prefilter = 0.95;
   RelaxOptions local{0.25, 0.05, 10};  ///< local relaxation after each operation
-  index_t max_vertices = 20000000;    ///< never add beyond this
+  index_t max_vertices = 20000000;     ///< never add beyond this
   /// Reconnection (A.1) of the region after each addition, before its local
   /// relaxation; its min_valence also bounds the ring nodes of a subtraction.
   ReconnectOptions reconnect;
@@ -36,23 +46,38 @@ struct TopologyOptions {
 /// Reused buffers (no allocation per operation once warm).
 struct OperationScratch {
   Marks marks;
+  std::vector<std::uint32_t> lock;  ///< == lock_stamp: changed by an operation of this pass
+  std::uint32_t lock_stamp = 0;
+  std::vector<index_t> scan, seeds2;
   std::vector<index_t> seeds, region, refresh, ring;
   std::vector<std::pair<double, index_t>> candidates;
   LocalRelaxScratch relax;
-  long relax_iterations = 0;  ///< local relaxation steps taken (accumulates)
+  long relax_iterations = 0;      ///< local relaxation steps taken (accumulates)
   long blocked_subtractions = 0;  ///< region asked for one, but no fill qualified (accumulates)
   long blocked_additions = 0;     ///< region asked for one, but split_face_4 refused
 };
 
-/// Three-node additions (Fig. 10) over all candidate triangles, most
-/// under-resolved first. Returns the number of nodes added.
-long add_nodes(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeState& state, Targets& targets,
-               const TopologyOptions& options, OperationScratch& scratch);
+/// Starts a pass: clears the locks.
+void begin_operations(const SurfaceMesh& mesh, OperationScratch& scratch);
 
-/// One-node subtractions (Fig. 11) of candidate nodes with Nc = 5, 6, 7, most
-/// over-resolved first. Returns the number of nodes removed.
+/// Takes activity.scan and returns (sorted) the nodes whose region counts or
+/// pre-filters can have changed: three rings about the scanned nodes, or
+/// every node when those are more than a quarter of the mesh.
+void operation_candidates(const SurfaceMesh& mesh, Activity& activity, OperationScratch& scratch,
+                          std::vector<index_t>& nodes);
+
+/// Three-node additions (Fig. 10) on the candidate triangles (those with a
+/// corner in `nodes`), most under-resolved first, each followed by the
+/// reconnection (A.1) of its neighbourhood. Returns the number of nodes added.
+long add_nodes(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeState& state, Targets& targets,
+               const TopologyOptions& options, OperationScratch& scratch, Activity& activity,
+               const std::vector<index_t>& nodes);
+
+/// One-node subtractions (Fig. 11) of the candidate nodes (in `nodes`) with
+/// Nc = 5, 6, 7, most over-resolved first. Returns the number of nodes removed.
 long subtract_nodes(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeState& state,
-                    Targets& targets, const TopologyOptions& options, OperationScratch& scratch);
+                    Targets& targets, const TopologyOptions& options, OperationScratch& scratch,
+                    Activity& activity, const std::vector<index_t>& nodes);
 
 /// The triangulation of the hole left by removing v (its one ring `ring`,
 /// counter-clockwise) that maximises the minimum angle in v's tangent plane,

@@ -61,12 +61,12 @@ bool should_flip(const SurfaceMesh& mesh, const NodeState& state, index_t h,
   const double kappa = std::max(std::max(state.kappa[n1], state.kappa[n2]),
                                 std::max(state.kappa[n3], state.kappa[n4]));
   if (!(l * kappa < opt.curvature_bound)) return false;
-  if (!diagonals_cross(n134, x1, x2, x3, x4) || !diagonals_cross(n234, x1, x2, x3, x4)) return false;
-  if (mesh.valence(n3) - 1 < opt.min_valence || mesh.valence(n4) - 1 < opt.min_valence) return false;
+  if (!diagonals_cross(n134, x1, x2, x3, x4) || !diagonals_cross(n234, x1, x2, x3, x4))
+    return false;
+  if (mesh.valence(n3) - 1 < opt.min_valence || mesh.valence(n4) - 1 < opt.min_valence)
+    return false;
   return mesh.can_flip(h);
 }
-
-
 
 ReconnectResult reconnect(SurfaceMesh& mesh, const NodeState& state, const ReconnectOptions& opt) {
   ReconnectResult r;
@@ -108,6 +108,44 @@ ReconnectResult reconnect_local(SurfaceMesh& mesh, const NodeState& state,
   return r;
 }
 
+ReconnectResult reconnect_active(SurfaceMesh& mesh, const NodeState& state, Activity& act,
+                                 const ReconnectOptions& opt) {
+  ReconnectResult r;
+  std::vector<index_t> nodes, hs;
+  WorkSet& next = act.sweep;
+  act.flip.take(mesh, nodes);
+  while (!nodes.empty() && r.sweeps < opt.max_sweeps) {
+    ++r.sweeps;
+    hs.clear();
+    for (const index_t v : nodes)
+      mesh.for_each_outgoing(v, [&](index_t h) {
+        hs.push_back(h);                     // spoke
+        hs.push_back(SurfaceMesh::next(h));  // link edge (v is its opposite node)
+      });
+    long flips = 0;
+    for (const index_t h : hs) {
+      // As in reconnect_local: a flip earlier in the sweep may have deleted
+      // h's face (skipped) or reused its slot (just another edge tested).
+      if (mesh.face_deleted(SurfaceMesh::face_of(h))) continue;
+      if (!should_flip(mesh, state, h, opt)) continue;
+      const index_t q[4] = {mesh.from(h), mesh.to(h), mesh.to(SurfaceMesh::next(h)),
+                            mesh.to(SurfaceMesh::next(mesh.opposite(h)))};
+      if (!mesh.flip(h)) continue;
+      ++flips;
+      for (const index_t v : q) {
+        next.add(v);
+        act.retarget.add(v);
+        act.relax.add(v);
+        act.scan.add(v);
+      }
+    }
+    r.flips += flips;
+    next.take(mesh, nodes);
+  }
+  for (const index_t v : nodes) act.flip.add(v);  // sweep cap: left for the next call
+  return r;
+}
+
 long raise_valence(SurfaceMesh& mesh, const NodeState& state, const ReconnectOptions& opt,
                    std::vector<index_t>* stuck) {
   long flips = 0;
@@ -128,7 +166,8 @@ long raise_valence(SurfaceMesh& mesh, const NodeState& state, const ReconnectOpt
           const Vec3 &xv = mesh.position(v), &xw = mesh.position(w), &xa = mesh.position(a),
                      &xb = mesh.position(b);
           const Vec3 nva = (xa - xv).cross(xb - xv), nwa = (xb - xw).cross(xa - xw);
-          if (!diagonals_cross(nva, xv, xw, xa, xb) || !diagonals_cross(nwa, xv, xw, xa, xb)) return;
+          if (!diagonals_cross(nva, xv, xw, xa, xb) || !diagonals_cross(nwa, xv, xw, xa, xb))
+            return;
           const double kappa = std::max(std::max(state.kappa[v], state.kappa[w]),
                                         std::max(state.kappa[a], state.kappa[b]));
           if (!((xw - xv).norm() * kappa < opt.curvature_bound)) return;

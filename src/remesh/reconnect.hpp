@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "core/surface_mesh.hpp"
+#include "remesh/activity.hpp"
 #include "remesh/node_state.hpp"
 
 namespace asmesh {
@@ -39,12 +40,22 @@ struct ReconnectResult {
 
 /// Sweeps over all edges, flipping where should_flip(), until a sweep flips
 /// none (or max_sweeps).
-ReconnectResult reconnect(SurfaceMesh& mesh, const NodeState& state, const ReconnectOptions& options);
+ReconnectResult reconnect(SurfaceMesh& mesh, const NodeState& state,
+                          const ReconnectOptions& options);
 
 /// As reconnect(), over the edges of `nodes` only (a region after a
 /// topological change); sweeps until none flips (or max_sweeps).
 ReconnectResult reconnect_local(SurfaceMesh& mesh, const NodeState& state,
                                 const std::vector<index_t>& nodes, const ReconnectOptions& options);
+
+/// The work-list form of reconnect() (docs/remesher.md, "O(N): work
+/// lists"): tests the edges whose criterion can have changed -- the spokes
+/// and link edges of the nodes in activity.flip (taken) -- and sweeps again
+/// over those of the quads that flipped, until a sweep flips none (or
+/// max_sweeps). The four nodes of every flip are touched for retargeting,
+/// relaxation and counting.
+ReconnectResult reconnect_active(SurfaceMesh& mesh, const NodeState& state, Activity& activity,
+                                 const ReconnectOptions& options);
 
 /// Output clean-up: raises every node with Nc < 5 to Nc >= 5. For such a
 /// node v each edge (a, b) of its one-ring polygon is a candidate flip to

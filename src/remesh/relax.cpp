@@ -87,7 +87,10 @@ RelaxResult relax_global(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeSta
       if (mesh.vertex_deleted(v)) continue;
       v1[v] = node_velocity(mesh, state, targets, v, &len[v]);
       fold0[v] = fold_measure(mesh, state, v);
-      if (was_held[v]) ++held; else vmax = std::max(vmax, v1[v].norm());
+      if (was_held[v])
+        ++held;
+      else
+        vmax = std::max(vmax, v1[v].norm());
     }
     r.max_speed = vmax;
     r.held = held;
@@ -99,8 +102,7 @@ RelaxResult relax_global(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeSta
     for (index_t v = 0; v < n; ++v) {
       if (mesh.vertex_deleted(v)) continue;
       x0[v] = mesh.position(v);
-      const SurfacePoint s =
-          frozen.project(x0[v] + len[v].move(opt.step, v1[v]), state.hint[v]);
+      const SurfacePoint s = frozen.project(x0[v] + len[v].move(opt.step, v1[v]), state.hint[v]);
       mesh.set_position(v, s.point);
       state.sample(v, s);
     }
@@ -141,6 +143,153 @@ RelaxResult relax_global(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeSta
   return r;
 }
 
+RelaxResult relax_active(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeState& state,
+                         Targets& targets, Activity& act, const RelaxOptions& opt,
+                         ActiveRelaxScratch& s, long* node_steps) {
+  RelaxResult r;
+  std::vector<std::uint32_t>& stamp = s.eval_stamp;
+  for (;;) {
+    const std::size_t slots = static_cast<std::size_t>(mesh.vertex_slots());
+    if (s.speed.size() < slots) {
+      s.speed.resize(slots, 0.0);
+      s.held.resize(slots, 0);
+      stamp.resize(slots, 0);
+      s.x0.resize(slots);
+      s.v1.resize(slots);
+      s.len.resize(slots);
+      s.fold0.resize(slots);
+      s.revert.resize(slots);
+      s.stepped.resize(slots, 0);
+    }
+    sync_targets(mesh, state.rho0, targets, act, s.marks, s.refresh);
+    act.relax.take(mesh, s.eval);
+    if (++s.round == 0) {  // wrapped: clear
+      std::fill(stamp.begin(), stamp.end(), 0);
+      s.round = 1;
+    }
+    const std::uint32_t round = s.round;
+    const index_t ne = static_cast<index_t>(s.eval.size());
+#pragma omp parallel for schedule(static) if (ne > kParallelMin)
+    for (index_t i = 0; i < ne; ++i) {
+      const index_t v = s.eval[i];
+      s.v1[v] = node_velocity(mesh, state, targets, v, &s.len[v]);
+      s.speed[v] = s.v1[v].norm();
+      stamp[v] = round;
+    }
+    s.fast.clear();
+    double vmax = 0;
+    const double settle = kSettle * opt.epsilon;
+    bool any = false;
+    for (const index_t v : s.eval) {
+      if (s.held[v]) continue;  // the fold guard holds it: not counted (as relax_global)
+      vmax = std::max(vmax, s.speed[v]);
+      any = any || s.speed[v] >= opt.epsilon;
+      if (s.speed[v] >= opt.epsilon || (s.stepped[v] && s.speed[v] >= settle)) s.fast.push_back(v);
+    }
+    r.max_speed = vmax;
+    // eq. (11): every node not evaluated is unchanged since its last
+    // evaluation, which was below epsilon. (The settling nodes move only
+    // along with a node above epsilon, so they cannot keep this going.)
+    r.converged = !any;
+    if (r.converged) break;
+    if (r.iterations >= opt.max_iterations) {
+      for (const index_t v : s.fast) act.relax.add(v);  // the next call goes on from here
+      break;
+    }
+    ++r.iterations;
+    // The fast nodes and their neighbours step.
+    s.marks.begin(mesh.vertex_slots(), mesh.face_slots());
+    s.moving.clear();
+    for (const index_t v : s.fast) {
+      if (!s.marks.vertex(v)) {
+        s.marks.mark_vertex(v);
+        s.moving.push_back(v);
+      }
+      mesh.for_each_outgoing(v, [&](index_t h) {
+        const index_t w = mesh.to(h);
+        if (!s.marks.vertex(w)) {
+          s.marks.mark_vertex(w);
+          s.moving.push_back(w);
+        }
+      });
+    }
+    std::sort(s.moving.begin(), s.moving.end());
+    for (const index_t v : s.prev_moving) s.stepped[v] = 0;
+    for (const index_t v : s.moving) s.stepped[v] = 1;
+    s.prev_moving = s.moving;
+    const index_t nm = static_cast<index_t>(s.moving.size());
+    if (node_steps) *node_steps += nm;
+#pragma omp parallel if (nm > kParallelMin)
+    {
+      // Velocities of the neighbours not evaluated above; fold measures at the step start.
+#pragma omp for schedule(static)
+      for (index_t i = 0; i < nm; ++i) {
+        const index_t v = s.moving[i];
+        if (stamp[v] != round) {
+          s.v1[v] = node_velocity(mesh, state, targets, v, &s.len[v]);
+          s.speed[v] = s.v1[v].norm();
+        }
+        s.fold0[v] = fold_measure(mesh, state, v);
+        s.x0[v] = mesh.position(v);
+      }
+      // Heun: predictor, projection, corrector, projection.
+#pragma omp for schedule(static)
+      for (index_t i = 0; i < nm; ++i) {
+        const index_t v = s.moving[i];
+        const SurfacePoint p =
+            frozen.project(s.x0[v] + s.len[v].move(opt.step, s.v1[v]), state.hint[v]);
+        mesh.set_position(v, p.point);
+        state.sample(v, p);
+      }
+#pragma omp for schedule(static)
+      for (index_t i = 0; i < nm; ++i) {
+        const index_t v = s.moving[i];
+        s.v1[v] = 0.5 * (s.v1[v] + node_velocity(mesh, state, targets, v));
+      }
+#pragma omp for schedule(static)
+      for (index_t i = 0; i < nm; ++i) {
+        const index_t v = s.moving[i];
+        const SurfacePoint p =
+            frozen.project(s.x0[v] + s.len[v].move(opt.step, s.v1[v]), state.hint[v]);
+        mesh.set_position(v, p.point);
+        state.sample(v, p);
+        s.held[v] = 0;
+      }
+    }
+    // Fold guard, as in relax_global (two phases per round: thread-count independent).
+    long held = 0;
+    for (int rnd = 0; rnd < 3; ++rnd) {
+      long reverted = 0;
+#pragma omp parallel if (nm > kParallelMin)
+      {
+#pragma omp for schedule(static)
+        for (index_t i = 0; i < nm; ++i) {
+          const index_t v = s.moving[i];
+          s.revert[v] = (mesh.position(v) - s.x0[v]).squaredNorm() > 0 &&
+                        step_folds(mesh, state, v, s.fold0[v]);
+        }
+#pragma omp for schedule(static) reduction(+ : reverted)
+        for (index_t i = 0; i < nm; ++i) {
+          const index_t v = s.moving[i];
+          if (!s.revert[v]) continue;
+          const SurfacePoint p = frozen.project(s.x0[v], state.hint[v]);
+          mesh.set_position(v, p.point);
+          state.sample(v, p);
+          s.held[v] = 1;
+          ++reverted;
+        }
+      }
+      if (reverted == 0) break;
+    }
+    for (const index_t v : s.moving) {
+      act.touch(v);
+      held += s.held[v];
+    }
+    r.held = held;
+  }
+  return r;
+}
+
 RelaxResult relax_local(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeState& state,
                         Targets& targets, const std::vector<index_t>& nodes,
                         const RelaxOptions& opt, LocalRelaxScratch& s) {
@@ -165,13 +314,15 @@ RelaxResult relax_local(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeStat
     for (std::size_t i = 0; i < m; ++i) {
       const index_t v = nodes[i];
       s.x0[i] = mesh.position(v);
-      const SurfacePoint p = frozen.project(s.x0[i] + s.len[i].move(opt.step, s.v1[i]), state.hint[v]);
+      const SurfacePoint p =
+          frozen.project(s.x0[i] + s.len[i].move(opt.step, s.v1[i]), state.hint[v]);
       mesh.set_position(v, p.point);
       state.sample(v, p);
     }
     for (std::size_t i = 0; i < m; ++i) {
       const index_t v = nodes[i];
-      s.x1[i] = s.x0[i] + s.len[i].move(opt.step, 0.5 * (s.v1[i] + node_velocity(mesh, state, targets, v)));
+      s.x1[i] = s.x0[i] +
+                s.len[i].move(opt.step, 0.5 * (s.v1[i] + node_velocity(mesh, state, targets, v)));
     }
     for (std::size_t i = 0; i < m; ++i) {
       const index_t v = nodes[i];
@@ -183,7 +334,8 @@ RelaxResult relax_local(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeStat
       int reverted = 0;
       for (std::size_t i = 0; i < m; ++i) {
         const index_t v = nodes[i];
-        if ((mesh.position(v) - s.x0[i]).squaredNorm() > 0 && step_folds(mesh, state, v, s.fold0[i])) {
+        if ((mesh.position(v) - s.x0[i]).squaredNorm() > 0 &&
+            step_folds(mesh, state, v, s.fold0[i])) {
           const SurfacePoint p = frozen.project(s.x0[i], state.hint[v]);
           mesh.set_position(v, p.point);
           state.sample(v, p);

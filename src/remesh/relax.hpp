@@ -54,10 +54,10 @@ struct RelaxOptions {
 };
 
 struct RelaxResult {
-  int iterations = 0;     ///< Heun steps taken
-  double max_speed = 0;   ///< max |xdot| at the last evaluation (before the last step)
-  bool converged = false; ///< eq. (11) holds (over the nodes not held by the fold guard)
-  long held = 0;          ///< nodes the fold guard held back in the last step (global only)
+  int iterations = 0;      ///< Heun steps taken
+  double max_speed = 0;    ///< max |xdot| at the last evaluation (before the last step)
+  bool converged = false;  ///< eq. (11) holds (over the nodes not held by the fold guard)
+  long held = 0;           ///< nodes the fold guard held back in the last step (global only)
 };
 
 /// The compression cap above: springs pull toward at most this times the
@@ -65,6 +65,10 @@ struct RelaxResult {
 constexpr double kCompressionCap = 1.3;
 /// The step limit above.
 constexpr double kMaxMove = 0.3;
+/// relax_active(): a node that took the last step keeps stepping while its
+/// speed is at least kSettle * epsilon (hysteresis: it settles below eq. 11's
+/// bound instead of stopping right at it).
+constexpr double kSettle = 0.5;
 
 /// What a node needs for its step besides its velocity.
 struct StepScale {
@@ -87,6 +91,38 @@ Vec3 node_velocity(const SurfaceMesh& mesh, const NodeState& state, const Target
 /// rho0 sampled at the nodes.
 RelaxResult relax_global(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeState& state,
                          Targets& targets, const RelaxOptions& options);
+
+/// State of relax_active() kept between its calls.
+struct ActiveRelaxScratch {
+  std::vector<double> speed;       ///< |xdot| of each node at its last evaluation
+  std::vector<std::uint8_t> held;  ///< held by the fold guard in its last step
+  std::vector<index_t> eval, fast, moving, refresh;
+  std::vector<Vec3> x0, v1;
+  std::vector<StepScale> len;
+  std::vector<double> fold0;
+  std::vector<std::uint8_t> revert;
+  std::vector<std::uint32_t> eval_stamp;  ///< round of a node's last evaluation
+  std::vector<std::uint8_t> stepped;      ///< took the last step (see kSettle)
+  std::vector<index_t> prev_moving;
+  std::uint32_t round = 0;
+  Marks marks;
+};
+
+/// eq. (9)-(11) on the nodes that can move: the work-list form of
+/// relax_global() (docs/remesher.md, "O(N): work lists"). The velocities of
+/// the nodes in activity.relax (taken) are evaluated; those at or above
+/// epsilon (not held by the fold guard) and their neighbours take a Heun
+/// step (Jacobi, as relax_global); the nodes whose velocity that changes
+/// (their neighbours and, through the refreshed targets, four rings) are
+/// evaluated next; until no node is at or above epsilon (eq. 11: every
+/// other node's last evaluation is still valid, nothing around it changed)
+/// or max_iterations. Moved nodes are touched (retarget, flip, scan). Nodes
+/// still fast at the iteration cap are left in activity.relax.
+/// RelaxResult::held counts nodes held in the last step; iterations the
+/// steps taken; `node_steps` (if given) gets the node updates summed over them.
+RelaxResult relax_active(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeState& state,
+                         Targets& targets, Activity& activity, const RelaxOptions& options,
+                         ActiveRelaxScratch& scratch, long* node_steps = nullptr);
 
 /// Scratch of relax_local, reused between calls.
 struct LocalRelaxScratch {

@@ -1,8 +1,11 @@
 // Input repair before freezing: the local fits need Nc >= 5 at every node
 // (A.1.2), so nodes of valence 3 are removed and nodes of valence 4 get an
 // edge by flipping an edge of their link (or are removed where no flip
-// helps). Slivers are left to reconnection (A.1), which flips them away in
-// the first pass.
+// helps). Slivers (angles down to 1e-8 rad and zero-area triangles) and
+// high-valence fans are left to the passes: reconnection (A.1) flips slivers
+// away, subtraction and reconnection break fans up (docs/remesher.md,
+// "Inputs from other tools"); so are local folds (a node pushed through its
+// ring, measured): the fold guard lets the relaxation unfold them.
 #pragma once
 
 #include "core/surface_mesh.hpp"

@@ -2,6 +2,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <utility>
@@ -12,6 +13,7 @@
 #include "remesh/frozen_surface.hpp"
 #include "remesh/length_scale.hpp"
 #include "remesh/relax.hpp"
+#include "remesh/reorder.hpp"
 #include "remesh/repair.hpp"
 #include "remesh/targets.hpp"
 
@@ -36,6 +38,13 @@ class ThreadCap {
   int old_;
   bool set_;
 };
+
+double since(std::chrono::steady_clock::time_point& t) {
+  const auto now = std::chrono::steady_clock::now();
+  const double s = std::chrono::duration<double>(now - t).count();
+  t = now;
+  return s;
+}
 
 void check_positive(double v, const char* name) {
   if (!(v > 0) || !std::isfinite(v))
@@ -109,10 +118,19 @@ RestructureReport restructure(SurfaceMesh& mesh, const Params& params,
   rep.target_nodes = integrate_density(frozen.mesh(), ls.rho0);
   // The node cap, before refining (N ~ integral of rho0, Sec. 2.1; the 5%
   // margin covers the scatter of the final count about it).
-  if (rep.target_nodes * 1.05 > static_cast<double>(max_vertices))
+  // (Written so that NaN fails too; an infinite target, from a zero length
+  // scale, e.g. touching surfaces with c2 > 0, cannot be cast to an integer.)
+  if (!(rep.target_nodes * 1.05 <= static_cast<double>(max_vertices))) {
+    if (!std::isfinite(rep.target_nodes))
+      fail(ASM_E_LIMIT, "restructuring at alpha = ", alpha,
+           " needs unboundedly many nodes: "
+           "the length scale L of eq. (5) is zero at some node (surfaces touching, with "
+           "gap_coefficient = ",
+           c2, "?); max_vertices = ", max_vertices);
     fail(ASM_E_LIMIT, "restructuring at alpha = ", alpha, " needs about ",
-         static_cast<long long>(rep.target_nodes), " nodes (integral of rho0 dS), more than "
-         "max_vertices = ", max_vertices);
+         static_cast<long long>(std::min(rep.target_nodes, 9e18)),
+         " nodes (integral of rho0 dS), more than max_vertices = ", max_vertices);
+  }
   frozen.set_density(std::move(ls.rho0));
 
   // Current nodes start at the frozen ones.
@@ -135,34 +153,119 @@ RestructureReport restructure(SurfaceMesh& mesh, const Params& params,
   ReconnectOptions rec = tuning.reconnect;
   OperationScratch scratch;
 
-  // One pass: global relaxation (eq. 9, 11) with a reconnection sweep (A.1)
-  // every kRelaxChunk steps, so the relaxation never works against a
-  // non-Delaunay configuration; then additions and subtractions (eq. 12).
+  // One pass: relaxation (eq. 9, 11) with a reconnection sweep (A.1) every
+  // kRelaxChunk steps, so the relaxation never works against a non-Delaunay
+  // configuration; then additions and subtractions (eq. 12). All on work
+  // lists (docs/remesher.md, "O(N): work lists"): only the nodes whose
+  // surroundings changed are evaluated, tested and counted. `verify` puts
+  // every node on every list first (the check before declaring convergence).
   // Returns true if nothing changed and eq. (11) holds.
   constexpr int kRelaxChunk = 5;
-  auto pass_once = [&]() {
+  int phase = 1;
+  Activity act;
+  act.touch_all(work);
+  ActiveRelaxScratch relax_scratch;
+  std::vector<index_t> candidates;
+  // Nodes added + removed by the last pass; before the first, the expected
+  // change of the node count (a coarse input is refined in bulk at once).
+  double last_ops = std::abs(rep.target_nodes - static_cast<double>(work.vertex_count()));
+  bool quiet_before = false;  // the last pass changed nothing (for PassTrace)
+  std::chrono::steady_clock::time_point clock = t0;
+  rep.seconds_setup = since(clock);
+  // Spatial renumbering of `work` with everything indexed by its vertices.
+  auto renumber = [&]() {
+    std::vector<index_t> lists[4];
+    act.retarget.take(work, lists[0]);
+    act.relax.take(work, lists[1]);
+    act.flip.take(work, lists[2]);
+    act.scan.take(work, lists[3]);
+    const std::vector<index_t> map = reorder_spatially(work);
+    if (map.empty()) {  // not rebuilt: put the lists back
+      for (index_t v : lists[0]) act.retarget.add(v);
+      for (index_t v : lists[1]) act.relax.add(v);
+      for (index_t v : lists[2]) act.flip.add(v);
+      for (index_t v : lists[3]) act.scan.add(v);
+      return;
+    }
+    NodeState moved;
+    moved.resize(work.vertex_slots());
+    for (std::size_t v = 0; v < map.size(); ++v) {
+      const index_t w = map[v];
+      if (w == kInvalid) continue;
+      moved.hint[w] = state.hint[v];
+      moved.rho0[w] = state.rho0[v];
+      moved.kappa[w] = state.kappa[v];
+      moved.normal[w] = state.normal[v];
+    }
+    state = std::move(moved);
+    for (index_t v : lists[0]) act.retarget.add(map[v]);
+    for (index_t v : lists[1]) act.relax.add(map[v]);
+    for (index_t v : lists[2]) act.flip.add(map[v]);
+    for (index_t v : lists[3]) act.scan.add(map[v]);
+    compute_targets(work, state.rho0, targets);
+    relax_scratch = ActiveRelaxScratch{};
+    scratch.lock.assign(scratch.lock.size(), 0);
+  };
+  auto pass_once = [&](bool verify) {
     ++rep.passes;
+    if (verify) act.touch_all(work);
+    PassTrace tr;
+    tr.pass = rep.passes;
+    tr.phase = phase;
+    tr.verification = verify && quiet_before;
     RelaxResult rr;
     long flips = 0;
-    int steps = 0;
+    int steps = 0, rounds = 0;
+    // While the operations still change more than a bulk_fraction of the
+    // nodes per pass, their regions are changed again in the next pass:
+    // relaxing them to eq. (11) first is wasted (docs/remesher.md).
+    const int cap = last_ops > tuning.bulk_fraction * work.vertex_count()
+                        ? std::min(tuning.bulk_relax_iterations, tuning.global_relax_iterations)
+                        : tuning.global_relax_iterations;
     for (;;) {
-      RelaxOptions chunk{step, eps, std::min(kRelaxChunk, tuning.global_relax_iterations - steps)};
-      rr = relax_global(work, frozen, state, targets, chunk);
+      RelaxOptions chunk{step, eps, std::min(kRelaxChunk, cap - steps)};
+      rr = relax_active(work, frozen, state, targets, act, chunk, relax_scratch, &tr.relaxed_nodes);
       steps += rr.iterations;
-      const ReconnectResult rc = reconnect(work, state, rec);
+      tr.seconds_relax += since(clock);
+      const ReconnectResult rc = reconnect_active(work, state, act, rec);
       flips += rc.flips;
-      if ((rr.converged && rc.flips == 0) || steps >= tuning.global_relax_iterations) break;
+      tr.seconds_reconnect += since(clock);
+      if ((rr.converged && rc.flips == 0) || steps >= cap) break;
       if (rr.iterations == 0 && rc.flips == 0) break;
+      // Flips without relaxation steps (a cycle of flips) must not loop forever.
+      if (++rounds > tuning.global_relax_iterations / kRelaxChunk + 2) break;
     }
     rep.relax_iterations += steps;
     rep.max_speed = rr.max_speed;
     rep.held_nodes = rr.held;
     rep.flips += flips;
-    if (flips > 0) compute_targets(work, state.rho0, targets);
-    const long add = add_nodes(work, frozen, state, targets, topo, scratch);
-    const long sub = subtract_nodes(work, frozen, state, targets, topo, scratch);
+    tr.seconds_relax += since(clock);
+    begin_operations(work, scratch);
+    operation_candidates(work, act, scratch, candidates);
+    const long add = add_nodes(work, frozen, state, targets, topo, scratch, act, candidates);
+    tr.seconds_add = since(clock);
+    const long sub = subtract_nodes(work, frozen, state, targets, topo, scratch, act, candidates);
+    tr.seconds_subtract = since(clock);
     rep.added += add;
     rep.removed += sub;
+    last_ops = static_cast<double>(add + sub);
+    rep.seconds_relax += tr.seconds_relax;
+    rep.seconds_reconnect += tr.seconds_reconnect;
+    rep.seconds_add += tr.seconds_add;
+    rep.seconds_subtract += tr.seconds_subtract;
+    tr.nodes = work.vertex_count();
+    tr.relax_steps = steps;
+    tr.flips = flips;
+    tr.added = add;
+    tr.removed = sub;
+    tr.max_speed = rr.max_speed;
+    if (tuning.on_pass) tuning.on_pass(tr);
+    // Bulk refinement appends nodes far from their neighbours in memory:
+    // renumber along a Morton curve while it goes on (docs/remesher.md).
+    if (add > 0 && last_ops > tuning.bulk_fraction * work.vertex_count() &&
+        work.vertex_count() >= tuning.reorder_min_nodes)
+      renumber();
+    since(clock);
     return rr.converged && flips == 0 && add == 0 && sub == 0;
   };
 
@@ -171,32 +274,56 @@ RestructureReport restructure(SurfaceMesh& mesh, const Params& params,
   // Nc = 4; the clean-up raises every node back to Nc >= 5 (link flips chosen
   // by the Delaunay margin, else subtraction); phase 2 is the paper's
   // algorithm with Nc >= 5 from that near-equilibrium mesh.
-  const std::int64_t phase2_passes = std::min<std::int64_t>(10, std::max<std::int64_t>(1, max_passes / 2));
+  const std::int64_t phase2_passes =
+      std::min<std::int64_t>(10, std::max<std::int64_t>(1, max_passes / 2));
   const std::int64_t phase1_passes = std::max<std::int64_t>(1, max_passes - phase2_passes);
   rec.min_valence = std::min(tuning.pass_min_valence, 5);
   topo.reconnect = rec;
-  for (std::int64_t pass = 0; pass < phase1_passes; ++pass)
-    if (pass_once()) break;
+  bool phase1_quiet = false;
+  for (std::int64_t pass = 0; pass < phase1_passes && !phase1_quiet; ++pass)
+    phase1_quiet = pass_once(false);
+  if (phase1_quiet && tuning.verify_phase1 && rep.passes < max_passes) {
+    quiet_before = true;
+    phase1_quiet = pass_once(true);
+    quiet_before = false;
+  }
   rec.min_valence = 5;
   topo.reconnect = rec;
+  phase = 2;
+  since(clock);
+  long cleanup_ops = 0;
   {
     std::vector<index_t> stuck;
-    rep.flips += raise_valence(work, state, rec, &stuck);
+    cleanup_ops += raise_valence(work, state, rec, &stuck);
     if (!stuck.empty()) {
       compute_targets(work, state.rho0, targets);
-      rep.removed += subtract_low_valence(work, frozen, state, targets, topo, scratch, stuck);
-      rep.flips += raise_valence(work, state, rec, &stuck);
+      const long removed = subtract_low_valence(work, frozen, state, targets, topo, scratch, stuck);
+      rep.removed += removed;
+      cleanup_ops += removed + raise_valence(work, state, rec, &stuck);
     }
+    rep.flips += cleanup_ops;
     rep.low_valence_left = static_cast<long>(stuck.size());
     compute_targets(work, state.rho0, targets);
+    act.touch_all(work);  // the clean-up's flips and removals are not tracked one by one
   }
+  rep.seconds_cleanup = since(clock);
   // Phase 2 gets the passes phase 1 left (at least one).
   const std::int64_t phase2_left = std::max<std::int64_t>(1, max_passes - rep.passes);
-  for (std::int64_t pass = 0; pass < phase2_left; ++pass)
-    if (pass_once()) {
+  // Convergence is declared only by a pass that started with every node on
+  // every list (a full check of eq. 11, 12 and A.1) and changed nothing.
+  bool verified = true;  // the clean-up put every node on every list
+  for (std::int64_t pass = 0; pass < phase2_left; ++pass) {
+    // (Phase 1 ended quiet and the clean-up changed nothing: phase 2's
+    // stricter Nc >= 5 allows a subset of phase 1's flips and subtractions,
+    // so its first, full pass must find nothing either.)
+    quiet_before = pass > 0 ? verified : phase1_quiet && cleanup_ops == 0;
+    const bool quiet = pass_once(verified);
+    if (quiet && verified) {
       rep.converged = true;
       break;
     }
+    verified = quiet;
+  }
   rep.relax_iterations += scratch.relax_iterations;
   rep.blocked_subtractions = scratch.blocked_subtractions;
 
@@ -209,6 +336,7 @@ RestructureReport restructure(SurfaceMesh& mesh, const Params& params,
   transfer_fields(frozen, mesh, work, state);
   work.compact();
   rep.nodes_out = work.vertex_count();
+  rep.seconds_finish = since(clock);
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const std::string problem = work.check_consistency();
   if (!problem.empty()) fail(ASM_E_INTERNAL, "restructured mesh is inconsistent: ", problem);

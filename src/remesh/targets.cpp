@@ -2,15 +2,16 @@
 
 #include <cmath>
 
-#include "remesh/node_state.hpp"
-
 #include "remesh/length_scale.hpp"
+#include "remesh/node_state.hpp"
 
 namespace asmesh {
 
 void Marks::begin(index_t nv, index_t nf) {
-  if (vmark_.size() < static_cast<std::size_t>(nv)) vmark_.resize(static_cast<std::size_t>(nv) + 1024, 0);
-  if (fmark_.size() < static_cast<std::size_t>(nf)) fmark_.resize(static_cast<std::size_t>(nf) + 2048, 0);
+  if (vmark_.size() < static_cast<std::size_t>(nv))
+    vmark_.resize(static_cast<std::size_t>(nv) + 1024, 0);
+  if (fmark_.size() < static_cast<std::size_t>(nf))
+    fmark_.resize(static_cast<std::size_t>(nf) + 2048, 0);
   if (++stamp_ == 0) {  // wrapped: clear
     std::fill(vmark_.begin(), vmark_.end(), 0);
     std::fill(fmark_.begin(), fmark_.end(), 0);
@@ -58,7 +59,8 @@ double rho_bar_at(const SurfaceMesh& mesh, const std::vector<double>& rho0, inde
 
 // eq. (A.2)
 double a0_at(const SurfaceMesh& mesh, const std::vector<double>& rho_bar, index_t f) {
-  return 1.5 / (rho_bar[mesh.corner(f, 0)] + rho_bar[mesh.corner(f, 1)] + rho_bar[mesh.corner(f, 2)]);
+  return 1.5 /
+         (rho_bar[mesh.corner(f, 0)] + rho_bar[mesh.corner(f, 1)] + rho_bar[mesh.corner(f, 2)]);
 }
 
 // eq. (A.5): the Nc triangles around v (weight 5 / 6Nc each) and the Nc
@@ -115,6 +117,29 @@ void refresh_targets(const SurfaceMesh& mesh, const std::vector<double>& rho0,
     });
   const std::size_t n2 = layer[3];
   for (std::size_t i = 0; i < n2; ++i) t.l0p[verts[i]] = l0p_at(mesh, t.A0, verts[i]);
+}
+
+std::size_t sync_targets(const SurfaceMesh& mesh, const std::vector<double>& rho0, Targets& t,
+                         Activity& act, Marks& marks, std::vector<index_t>& scratch) {
+  std::vector<index_t> changed;
+  act.retarget.take(mesh, changed);
+  if (changed.empty()) return 0;
+  const index_t n = mesh.vertex_count();
+  if (4 * static_cast<index_t>(changed.size()) > n || t.l0p.empty()) {
+    compute_targets(mesh, rho0, t);
+    act.relax.add_all(mesh);
+    return static_cast<std::size_t>(n);
+  }
+  refresh_targets(mesh, rho0, changed, t, marks, scratch);
+  // scratch holds rings 0-3 of the changed nodes (their l0' was recomputed);
+  // the velocities of those and of their neighbours change.
+  const std::size_t refreshed = scratch.size();
+  for (std::size_t i = 0; i < refreshed; ++i) {
+    const index_t v = scratch[i];
+    act.relax.add(v);
+    mesh.for_each_outgoing(v, [&](index_t h) { act.relax.add(mesh.to(h)); });
+  }
+  return refreshed;
 }
 
 RegionCount count_region(const SurfaceMesh& mesh, const Targets& t,

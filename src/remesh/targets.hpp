@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/surface_mesh.hpp"
+#include "remesh/activity.hpp"
 
 namespace asmesh {
 
@@ -49,10 +50,19 @@ void refresh_targets(const SurfaceMesh& mesh, const std::vector<double>& rho0,
                      const std::vector<index_t>& changed, Targets& t, Marks& marks,
                      std::vector<index_t>& scratch);
 
+/// Brings the targets up to date with the changes recorded in
+/// activity.retarget (taken): refresh_targets() around them, or
+/// compute_targets() when they are more than a quarter of the mesh. Every
+/// node whose velocity (eq. 9) the refreshed l0' enter -- one ring beyond
+/// the refreshed ones -- goes into activity.relax. Returns the number of
+/// nodes whose targets were recomputed.
+std::size_t sync_targets(const SurfaceMesh& mesh, const std::vector<double>& rho0, Targets& t,
+                         Activity& activity, Marks& marks, std::vector<index_t>& scratch);
+
 /// Node counts of a local region S_loc given by its vertex set (A.6, A.7).
 struct RegionCount {
-  double n = 0;     ///< actual nodes; border nodes weighted by the fraction of their triangles inside
-  double n0 = 0;    ///< optimal nodes n S_loc / S0, eq. (A.6)
+  double n = 0;   ///< actual nodes; border nodes weighted by the fraction of their triangles inside
+  double n0 = 0;  ///< optimal nodes n S_loc / S0, eq. (A.6)
   double area = 0;  ///< S_loc: actual area of the region's triangles
   double S0 = 0;    ///< eq. (A.7): sum of their optimal areas
 };

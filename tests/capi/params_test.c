@@ -26,6 +26,11 @@ static const key_info keys[] = {
     {ASM_PARAM_DRACO_BITS, "draco_bits", ASM_PARAM_TYPE_INT, 0},
     {ASM_PARAM_DRACO_SPEED, "draco_speed", ASM_PARAM_TYPE_INT, 5},
     {ASM_PARAM_PLY_ASCII, "ply_ascii", ASM_PARAM_TYPE_INT, 0},
+    /* time stepping: measured defaults, docs/evolve.md */
+    {ASM_PARAM_TIME_STEP_FACTOR, "time_step_factor", ASM_PARAM_TYPE_DOUBLE, 0.5},
+    {ASM_PARAM_BEM_TOLERANCE, "bem_tolerance", ASM_PARAM_TYPE_DOUBLE, 1e-8},
+    {ASM_PARAM_BEM_MAX_ITERATIONS, "bem_max_iterations", ASM_PARAM_TYPE_INT, 200},
+    {ASM_PARAM_NORMAL_VELOCITY, "normal_velocity", ASM_PARAM_TYPE_INT, 1},
 };
 #define N_KEYS (sizeof keys / sizeof keys[0])
 

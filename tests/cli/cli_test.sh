@@ -114,7 +114,7 @@ case_version() {
 
 case_help() {
   expect_ok "$bin" --help
-  for sub in info sphere shape convert; do
+  for sub in info sphere shape convert simulate; do
     grep -qE "^ +$sub( |$)" out.txt || fail "--help does not list '$sub': $(cat out.txt)"
   done
   expect_ok "$bin" info --help
@@ -446,6 +446,231 @@ case_plot_mesh() {
   expect_error 1 'nosuchfield' "$py" "$plot" p.ply --color-by nosuchfield
 }
 
+# ----------------------------------------------------------------- simulate --
+# Short runs of `asmesh simulate` on coarse meshes (alpha 0.4: about 100
+# nodes), a few steps each, --threads 1 (CI shares two cores).
+
+sim() { "$bin" simulate --alpha 0.4 --level 2 --threads 1 --no-plots "$@"; }
+
+# csv_check FILE EXPR: the Python expression EXPR holds, with h the header
+# (list of names) and rows the data rows as dicts of floats.
+csv_check() {
+  python3 - "$1" "$2" <<'PY' || fail "check on $1 failed: $2"
+import csv, math, sys
+with open(sys.argv[1], newline="") as f:
+    r = list(csv.reader(f))
+h = r[0]
+rows = [dict(zip(h, map(float, x))) for x in r[1:]]
+ok = eval("(" + sys.argv[2] + ")", {"math": math, "h": h, "rows": rows})
+if not ok:
+    print(",".join(h), file=sys.stderr)
+    for x in r[1:4] + r[-2:]:
+        print(",".join(x), file=sys.stderr)
+    sys.exit(1)
+PY
+}
+
+case_simulate_files() {
+  expect_ok sim --flow shear --ca 0.2 --max-steps 3 --every 1 --output run
+  for f in drop.pvd timeseries.csv summary.json final.ply final.drc; do
+    [ -s "run/$f" ] || fail "run/$f was not written"
+  done
+  for k in 0 1 2 3; do
+    [ -s "run/drop_00000$k.vtp" ] && [ -s "run/drop_00000$k.drc" ] || fail "frame $k missing"
+    grep -q "drop_00000$k.vtp" run/drop.pvd || fail "drop.pvd does not list frame $k"
+  done
+  [ ! -e run/drop_000004.vtp ] || fail "more frames than steps + 1"
+  [ ! -e run/deformation.png ] || fail "--no-plots drew a picture"
+  csv_check run/timeseries.csv 'all(c in h for c in ["time", "dt", "vertices", "deformation",
+    "length", "breadth", "angle_deg", "volume_change", "iterations"])'
+  csv_check run/timeseries.csv 'len(rows) == 4 and [x["step"] for x in rows] == [0, 1, 2, 3]'
+  csv_check run/timeseries.csv 'rows[0]["time"] == 0 and all(b["time"] > a["time"] for a, b in zip(rows, rows[1:]))'
+  csv_check run/timeseries.csv 'all(abs(b["time"] - a["time"] - b["dt"]) < 1e-12 for a, b in zip(rows, rows[1:]))'
+  # lambda = 1: explicit velocities, no solver iterations
+  csv_check run/timeseries.csv 'all(x["iterations"] == 0 for x in rows) and all(x["vertices"] > 50 for x in rows)'
+  # The sphere starts to stretch along the extensional axis, 45 degrees to
+  # the flow, at dD/dt = 5 Ca / (2 (2 lambda + 3)) (small-deformation theory:
+  # D_inf omega_2 with Taylor's D_inf and Lamb's omega_2), here 0.1; the
+  # coarse mesh itself has D of about 1e-3.
+  csv_check run/timeseries.csv 'rows[0]["deformation"] < 1.5e-3'
+  csv_check run/timeseries.csv 'abs(rows[-1]["deformation"] - 0.1 * rows[-1]["time"]) < 1.5e-3'
+  csv_check run/timeseries.csv 'abs(rows[-1]["angle_deg"] - 45) < 3'
+  csv_check run/timeseries.csv 'all(x["length"] >= x["breadth"] > 0 for x in rows) and abs(rows[-1]["volume_change"]) < 1e-3'
+  # the frames are the meshes the csv describes; Draco keeps the metadata
+  info_json run/final.drc final.json
+  python3 - <<'PY' || fail "final.drc does not match the last csv row"
+import csv, json
+rows = list(csv.DictReader(open("run/timeseries.csv")))
+j = json.load(open("final.json"))
+assert j["vertices"] == int(rows[-1]["vertices"]), (j["vertices"], rows[-1]["vertices"])
+assert abs(float(j["metadata"]["time"]) - float(rows[-1]["time"])) < 1e-9 * float(rows[-1]["time"])
+assert j["metadata"]["step"] == "3"
+PY
+  info_json run/drop_000000.drc first.json
+  check_json first.json 'j["surfaces"] == 1 and j["metadata"]["step"] == "0"'
+}
+
+case_simulate_json() {
+  expect_ok sim --flow shear --ca 0.2 --lambda 3 --max-steps 2 --every 0 --output run --json
+  mv out.txt run.json
+  check_json run.json 'all(k in j for k in ["time", "steps", "vertices", "deformation", "length",
+    "breadth", "angle_deg", "volume_change", "converged", "seconds", "stop", "small_deformation_d"])'
+  check_json run.json 'j["steps"] == 2 and j["converged"] is True and j["stop"] == "max_steps"'
+  check_json run.json 'j["time"] > 0 and j["seconds"] > 0 and 0 < j["deformation"] < 0.05'
+  # initial rate 5 Ca / (2 (2 lambda + 3)) = 1/18 (see simulate_files)
+  check_json run.json 'abs(j["deformation"] - j["time"] / 18) < 1.5e-3'
+  # Taylor (1932): D = Ca (19 lambda + 16) / (16 lambda + 16)
+  check_json run.json 'abs(j["small_deformation_d"] - 0.2 * 73 / 64) < 1e-12'
+  python3 -c 'import json, sys
+sys.exit(json.load(open("run.json")) != json.load(open("run/summary.json")))' ||
+    fail "summary.json differs from the --json output"
+  # lambda != 1: the solver iterates
+  csv_check run/timeseries.csv 'all(x["iterations"] > 0 for x in rows[1:]) and all(x["residual"] < 1e-6 for x in rows)'
+  [ -s run/drop_000000.vtp ] && [ -s run/drop_000001.vtp ] && [ ! -e run/drop_000002.vtp ] ||
+    fail "--every 0 should write the first and the last frame only"
+  # without --json: a readable summary
+  expect_ok sim --flow planar --ca 0.1 --max-steps 1 --output run2
+  grep -qE '^deformation +D = 0\.0' out.txt || fail "summary: $(cat out.txt)"
+  grep -q 'small-deformation theory D = 0.21875' out.txt || fail "summary lacks the theory: $(cat out.txt)"
+}
+
+case_simulate_t_end() {
+  # the last step is shortened to land on t_end exactly
+  expect_ok sim --flow strain --ca 0.3 --t-end 0.05 --output run --json
+  mv out.txt run.json
+  check_json run.json 'j["time"] == 0.05 and j["stop"] == "t_end" and j["converged"] is True'
+  csv_check run/timeseries.csv 'rows[-1]["time"] == 0.05 and rows[-1]["dt"] <= rows[-2]["dt"] * 1.5'
+  # axisymmetric strain: the long axis is z
+  csv_check run/timeseries.csv 'rows[-1]["angle_deg"] < 5 and rows[-1]["deformation"] > 1e-3'
+  # --dt: fixed steps
+  expect_ok sim --flow none --t-end 0.1 --dt 0.025 --output fixed --json
+  mv out.txt fixed.json
+  check_json fixed.json 'j["steps"] == 4 and abs(j["time"] - 0.1) < 1e-15'
+  check_json fixed.json 'j["small_deformation_d"] == 0'
+  csv_check fixed/timeseries.csv 'abs(rows[-1]["deformation"] - rows[0]["deformation"]) < 1e-3'
+}
+
+case_simulate_steady() {
+  # not steady within 3 steps: exit status 3, the outputs and the JSON all the same
+  run sim --ca 0.1 --steady 1e-6 --max-steps 3 --output run --json
+  [ "$status" -eq 3 ] || fail "exit status $status, expected 3: $(cat err.txt)"
+  [ "$(awk 'END { print NR }' err.txt)" -eq 1 ] || fail "stderr: $(cat err.txt)"
+  grep -qi 'steady' err.txt || fail "stderr does not say what was not reached: $(cat err.txt)"
+  check_json out.txt 'j["steady"] is False and j["converged"] is False and j["stop"] == "max_steps"'
+  check_json out.txt 'j["steps"] == 3 and j["rate"] is None'
+  [ -s run/final.drc ] && [ -s run/timeseries.csv ] || fail "outputs missing after exit 3"
+  # --t-max likewise
+  run sim --ca 0.1 --steady 1e-6 --t-max 0.02 --output run2 --json
+  [ "$status" -eq 3 ] || fail "--t-max: exit status $status, expected 3: $(cat err.txt)"
+  check_json out.txt 'j["stop"] == "t_max" and abs(j["time"] - 0.02) < 1e-15'
+  # a sphere at rest is steady as soon as the window (0.2) is full; its D
+  # (that of the coarse mesh, about 1e-3) stays
+  expect_ok sim --flow none --steady 1e-2 --steady-window 0.2 --dt 0.01 --output rest --json
+  check_json out.txt 'j["steady"] is True and j["stop"] == "steady" and 0.2 <= j["time"] < 0.4'
+  check_json out.txt 'abs(j["rate"]) < 1e-2 and j["deformation"] < 3e-3'
+  csv_check rest/timeseries.csv 'abs(rows[-1]["deformation"] - rows[0]["deformation"]) < 1e-3'
+  # --t-end not reached within --max-steps
+  run sim --t-end 100 --max-steps 1 --output run3
+  [ "$status" -eq 3 ] && grep -q 't_end' err.txt || fail "--t-end + --max-steps: $status $(cat err.txt)"
+}
+
+case_simulate_drops() {
+  # two drops in one file: the second one 3 radii away along z
+  expect_ok "$bin" sphere a.obj -k 2
+  expect_ok "$bin" sphere b.obj -k 2 --center 0,0,3
+  awk 'NR == FNR { print; if ($1 == "v") n++; next }
+       $1 == "v" { print } $1 == "f" { print "f", $2 + n, $3 + n, $4 + n }' a.obj b.obj >two.obj
+  info_json two.obj two.json
+  check_json two.json 'j["surfaces"] == 2'
+  expect_ok "$bin" simulate --input two.obj --alpha 0.4 --threads 1 --no-plots --ca 0.1 \
+    --max-steps 2 --output run --json
+  check_json out.txt 'j["steps"] == 2 and 0 < j["deformation"] < 0.05'
+  info_json run/final.drc final.json
+  check_json final.json 'j["surfaces"] == 2 and abs(j["per_surface"][1]["centroid"][2] - 3) < 0.05'
+  # --level applies to the sphere only
+  expect_error 2 'level' "$bin" simulate --input two.obj --level 2 --max-steps 1 --output x
+  [ ! -e x ] || fail "a refused command created its output directory"
+}
+
+case_simulate_plots() {
+  local py=/usr/bin/python3
+  "$py" -c 'import matplotlib, numpy' 2>/dev/null || { echo "no matplotlib: skipped"; exit 77; }
+  expect_ok "$bin" simulate --alpha 0.4 --level 2 --threads 1 --ca 0.2 --max-steps 2 --output run
+  for f in deformation shape; do
+    [ "$(head -c 4 "run/$f.png" | od -An -c | tr -d ' ')" = '211PNG' ] || fail "run/$f.png is not a PNG"
+  done
+  [ ! -s err.txt ] || fail "stderr: $(cat err.txt)"
+  # no python with matplotlib: a warning, no pictures, success
+  ASMESH_PYTHON=/no/such/python3 expect_ok "$bin" simulate --alpha 0.4 --level 2 --threads 1 \
+    --max-steps 1 --output nopy
+  grep -q 'warning.*matplotlib' err.txt || fail "no warning about the missing python: $(cat err.txt)"
+  [ ! -e nopy/deformation.png ] && [ -s nopy/timeseries.csv ] || fail "nopy: wrong outputs"
+  # the plot script on its own
+  expect_ok "$py" "$source_dir/tools/plot_timeseries.py" run/timeseries.csv -o ts.png --theory 0.2
+  [ "$(head -c 4 ts.png | od -An -c | tr -d ' ')" = '211PNG' ] || fail "ts.png is not a PNG"
+  printf 'a,b\n1,2\n' >bad.csv
+  expect_error 1 'bad\.csv.*deformation' "$py" "$source_dir/tools/plot_timeseries.py" bad.csv
+}
+
+# Physics in a few seconds: a drop at Ca = 0.05, lambda = 1 in shear from a
+# sphere, at alpha 0.3 and 0.2 (about 170 and 380 nodes), to t = 16: seven
+# relaxation times tau = (2 lambda + 3)(19 lambda + 16) / (40 (lambda + 1)),
+# so D is within 1e-3 (relative) of its steady value. Taylor (1932):
+# D = Ca (19 lambda + 16) / (16 lambda + 16) = 0.0546875 (no O(Ca^2) term,
+# docs/validation.md); Chaffey & Brenner (1967): the long axis at
+# 45 deg - Ca (2 lambda + 3)(19 lambda + 16) / (80 (lambda + 1)) rad = 41.87 deg.
+# The discrete D is O(1/N) low (1.4% and 0.6% here); extrapolated in 1/N it
+# must agree to 1% (it does to 0.2%; docs/validation.md).
+case_simulate_taylor() {
+  for a in 0.3 0.2; do
+    expect_ok "$bin" simulate --level 2 --threads 1 --no-plots --ca 0.05 --lambda 1 --alpha "$a" \
+      --t-end 16 --dt-factor 0.5 --every 0 --output "run$a" --json
+    mv out.txt "a$a.json"
+    check_json "a$a.json" 'j["time"] == 16 and abs(j["small_deformation_d"] - 0.0546875) < 1e-15'
+    check_json "a$a.json" 'abs(j["deformation"] / j["small_deformation_d"] - 1) < 0.03'
+    check_json "a$a.json" 'abs(j["angle_deg"] - j["small_deformation_angle_deg"]) < 1.5'
+    check_json "a$a.json" 'abs(j["volume_change"]) < 1e-3'
+  done
+  python3 - <<'PY' || fail "the extrapolated D does not match Taylor's"
+import json
+a, b = (json.load(open(p)) for p in ("a0.3.json", "a0.2.json"))
+n1, n2 = a["vertices"], b["vertices"]
+d = (n2 * b["deformation"] - n1 * a["deformation"]) / (n2 - n1)
+print("N %d, %d: D %.6f, %.6f; extrapolated %.6f, Taylor %.6f" % (n1, n2, a["deformation"], b["deformation"], d, a["small_deformation_d"]))
+assert n2 > 1.5 * n1
+assert abs(d / a["small_deformation_d"] - 1) < 0.01
+PY
+}
+
+case_simulate_usage() {
+  expect_error 2 'flow' "$bin" simulate --flow vortex --max-steps 1
+  expect_error 2 'ca' "$bin" simulate --ca -1 --max-steps 1
+  expect_error 2 'ca' "$bin" simulate --ca abc --max-steps 1
+  expect_error 2 'lambda' "$bin" simulate --lambda 0 --max-steps 1
+  expect_error 2 'exclude' "$bin" simulate --t-end 1 --steady 1e-3
+  expect_error 2 't-end.*steady.*max-steps' "$bin" simulate
+  expect_error 2 't-end' "$bin" simulate --t-end -1
+  expect_error 2 'steady' "$bin" simulate --steady 0
+  expect_error 2 'steady-window' "$bin" simulate --t-end 1 --steady-window 1
+  expect_error 2 'alpha' "$bin" simulate --alpha 7 --max-steps 1
+  expect_error 2 'dt-factor|time_step_factor' "$bin" simulate --dt-factor 0 --max-steps 1
+  expect_error 2 'every' "$bin" simulate --every -1 --max-steps 1
+  expect_error 2 'subdivisions' "$bin" simulate --level 99 --max-steps 1
+  expect_error 2 'draco|bits' "$bin" simulate --draco-bits 3 --max-steps 1
+  expect_error 2 'bogus' "$bin" simulate --bogus --max-steps 1
+  [ ! -e out ] || fail "a refused command created its output directory"
+  expect_ok "$bin" simulate --help
+  for opt in --input --flow --ca --lambda --alpha --t-end --steady --output --every --json; do
+    grep -q -- "$opt" out.txt || fail "simulate --help does not mention $opt"
+  done
+}
+
+case_simulate_errors() {
+  expect_error 1 'nope\.ply' "$bin" simulate --input nope.ply --max-steps 1 --output run
+  : >file
+  expect_error 1 'file/sub' "$bin" simulate --level 1 --max-steps 1 --output file/sub --no-plots
+}
+
 # ----------------------------------------------------------------- examples --
 
 case_example_hello() {
@@ -482,6 +707,108 @@ a, b = (json.load(open(p)) for p in ("exact.json", "off.json"))
 sys.exit(a["area"] != b["area"] or a["volume"] != b["volume"])' ||
       fail "particle.off and particle.drc hold different meshes"
   fi
+}
+
+# ---------------------------------------------------- remesh, info --alpha --
+
+# The keys `remesh --json` promises (docs/cli.md).
+remesh_keys='["vertices", "triangles", "seconds", "passes", "nodes_in", "nodes_added",
+  "nodes_removed", "flips", "energy", "energy_before", "edge_ratio_mean", "edge_ratio_std",
+  "edge_ratio_min", "edge_ratio_max", "min_angle_deg", "max_angle_deg", "valence",
+  "target_nodes", "converged", "alpha", "max_tension", "max_speed"]'
+
+# Sphere level 3 at alpha 0.3: the paper's 162 nodes (Sec. 3) within 5 %; the
+# report adds up; `info --alpha` on the written file measures the same mesh
+# the same way (bit-identical coordinates and triangles; the measures agree
+# to round-off only, 1e-12 relative, because the mesh read back starts each
+# vertex's one ring at another neighbour, which reorders the fits' sums).
+case_remesh_sphere() {
+  expect_ok "$bin" sphere s3.ply --subdivisions 3
+  expect_ok "$bin" remesh s3.ply r.ply --alpha 0.3 --json
+  mv out.txt r.json
+  check_json r.json "all(k in j for k in $remesh_keys)"
+  check_json r.json 'j["converged"] is True and abs(j["vertices"] - 162) <= 0.05 * 162'
+  check_json r.json 'j["nodes_in"] == 642 and j["nodes_in"] + j["nodes_added"] - j["nodes_removed"] == j["vertices"]'
+  check_json r.json 'j["triangles"] == 2 * j["vertices"] - 4 and j["passes"] >= 1 and j["seconds"] >= 0'
+  check_json r.json 'sum(j["valence"].values()) == j["vertices"] and min(int(k) for k in j["valence"]) >= 5'
+  check_json r.json 'abs(j["edge_ratio_mean"] - 1) < 0.1 and j["edge_ratio_std"] < 0.15'
+  check_json r.json 'j["edge_ratio_min"] < j["edge_ratio_mean"] < j["edge_ratio_max"]'
+  check_json r.json 'j["min_angle_deg"] > 20 and j["energy"] < j["energy_before"]'
+  check_json r.json 'abs(j["target_nodes"] - j["vertices"]) < 0.05 * j["target_nodes"]'
+  [ -s r.ply ] || fail "r.ply was not written"
+  expect_ok "$bin" info r.ply --alpha 0.3 --json
+  mv out.txt i.json
+  python3 - r.json i.json <<'PY' || fail "info --alpha and remesh disagree on r.ply"
+import json, sys
+r, i = (json.load(open(p)) for p in sys.argv[1:3])
+keys = ["vertices", "triangles", "alpha", "edge_ratio_mean", "edge_ratio_std", "edge_ratio_min",
+        "edge_ratio_max", "energy", "target_nodes", "min_angle_deg", "max_angle_deg", "valence"]
+def same(x, y):
+    if isinstance(x, float) or isinstance(y, float):
+        return abs(x - y) <= 1e-12 * max(abs(x), abs(y))
+    return x == y
+bad = [k for k in keys if not same(r[k], i[k])]
+for k in bad:
+    print("%s: remesh %r, info %r" % (k, r[k], i[k]), file=sys.stderr)
+sys.exit(1 if bad else 0)
+PY
+  # Text output.
+  expect_ok "$bin" remesh s3.ply r2.obj --alpha 0.3
+  grep -q "converged" out.txt || fail "remesh text does not say converged: $(cat out.txt)"
+  grep -q "^wrote r2.obj" out.txt || fail "remesh text does not report the file: $(cat out.txt)"
+  grep -q "valence" out.txt || fail "remesh text has no valence: $(cat out.txt)"
+}
+
+# --max-passes 1 cannot equilibrate 162 -> ~380 nodes: exit status 3, the
+# mesh written and the JSON printed with "converged": false, one line on
+# stderr.
+case_remesh_not_converged() {
+  expect_ok "$bin" sphere s2.off --subdivisions 2
+  run "$bin" remesh s2.off r.drc --alpha 0.2 --max-passes 1 --json
+  [ "$status" -eq 3 ] || fail "exit status $status, expected 3; stderr: $(cat err.txt)"
+  [ "$(awk 'END { print NR }' err.txt)" -eq 1 ] || fail "stderr: $(cat err.txt)"
+  grep -qi "did not converge" err.txt || fail "stderr: $(cat err.txt)"
+  mv out.txt r.json
+  check_json r.json 'j["converged"] is False and j["vertices"] > 162'
+  info_json r.drc i.json
+  check_json i.json "j['vertices'] == $(python3 -c 'import json; print(json.load(open("r.json"))["vertices"])')"
+}
+
+case_remesh_usage() {
+  expect_ok "$bin" sphere s2.ply --subdivisions 2
+  expect_error 2 'alpha' "$bin" remesh s2.ply r.ply
+  expect_error 2 'alpha.*bounds' "$bin" remesh s2.ply r.ply --alpha 0
+  expect_error 2 'alpha' "$bin" remesh s2.ply r.ply --alpha nan
+  expect_error 2 'epsilon' "$bin" remesh s2.ply r.ply --alpha 0.2 --epsilon -1
+  expect_error 2 'max_passes' "$bin" remesh s2.ply r.ply --alpha 0.2 --max-passes 0
+  expect_error 2 'max_length' "$bin" remesh s2.ply r.ply --alpha 0.2 --max-length -1
+  expect_error 2 'gap_coefficient' "$bin" remesh s2.ply r.ply --alpha 0.2 --gap-coefficient -1
+  expect_error 2 'ascii' "$bin" remesh s2.ply r.off --alpha 0.2 --ascii
+  expect_error 1 'nope\.ply' "$bin" remesh nope.ply r.ply --alpha 0.2
+  [ ! -e r.ply ] && [ ! -e r.off ] || fail "a refused remesh wrote a file"
+  expect_ok "$bin" remesh --help
+  grep -q -- "--gap-coefficient" out.txt || fail "remesh --help: $(cat out.txt)"
+  expect_ok "$bin" --help
+  grep -qE "^ +remesh( |$)" out.txt || fail "--help does not list 'remesh': $(cat out.txt)"
+}
+
+# info --alpha: the quality keys, measured against alpha's optimal lengths
+# (l0 = alpha L, L = 1 on the unit sphere: level-3 edges ~0.15 are l/l0 ~ 0.75
+# at alpha 0.2); without --alpha none of them.
+case_info_alpha() {
+  expect_ok "$bin" sphere s3.ply --subdivisions 3
+  expect_ok "$bin" info s3.ply --alpha 0.2 --json
+  mv out.txt a.json
+  check_json a.json 'all(k in j for k in ["alpha", "edge_ratio_mean", "edge_ratio_std",
+    "edge_ratio_min", "edge_ratio_max", "energy", "target_nodes"])'
+  check_json a.json 'j["alpha"] == 0.2 and 0.7 < j["edge_ratio_mean"] < 0.8'
+  check_json a.json 'abs(j["edge_ratio_mean"] - j["edge_length_mean"] / 0.2) < 0.01'
+  check_json a.json 'j["edge_ratio_std"] < 0.05 and 340 < j["target_nodes"] < 380'
+  info_json s3.ply plain.json
+  check_json plain.json 'not any(k in j for k in ["alpha", "edge_ratio_mean", "energy"])'
+  expect_ok "$bin" info s3.ply --alpha 0.2
+  grep -q "^alpha" out.txt || fail "info --alpha text: $(cat out.txt)"
+  expect_error 2 'alpha.*bounds' "$bin" info s3.ply --alpha 0
 }
 
 declare -F "case_$case_name" >/dev/null || fail "unknown case '$case_name'"

@@ -12,6 +12,7 @@
 #include "remesh/frozen_surface.hpp"
 #include "remesh/length_scale.hpp"
 #include "remesh/node_state.hpp"
+#include "remesh/quality.hpp"
 #include "remesh/restructure.hpp"
 #include "remesh/targets.hpp"
 
@@ -62,41 +63,19 @@ inline std::string describe(const Quality& q) {
 }
 
 /// Edge statistics against the targets l0 of the restructured mesh's own
-/// surface (a fresh frozen copy, length scale at `alpha`).
+/// surface (a fresh frozen copy, length scale at `alpha`): the library's
+/// measure_quality (src/remesh/quality.hpp), as asm_mesh_quality reports it.
 inline Quality quality(const SurfaceMesh& m, double alpha, double c2 = 0) {
-  FrozenSurface fz(m);
   LengthScaleOptions o;
   o.alpha = alpha;
   o.c2 = c2;
-  LengthScale ls = compute_length_scale(fz, o);
-  Targets t;
-  compute_targets(m, ls.rho0, t);
+  const MeshQuality mq = measure_quality(m, o);
   Quality q;
-  std::vector<double> r;
-  for (index_t h = 0; h < 3 * m.face_slots(); ++h) {
-    if (m.face_deleted(SurfaceMesh::face_of(h)) || m.from(h) > m.to(h)) continue;
-    r.push_back((m.position(m.to(h)) - m.position(m.from(h))).norm() / t.edge(m.from(h), m.to(h)));
-  }
-  for (double x : r) q.mean_ratio += x / r.size();
-  for (double x : r) q.std_ratio += (x - q.mean_ratio) * (x - q.mean_ratio) / r.size();
-  q.std_ratio = std::sqrt(q.std_ratio);
-  int good = 0;
-  for (index_t v = 0; v < m.vertex_slots(); ++v) {
-    if (m.vertex_deleted(v)) continue;
-    const int nc = m.valence(v);
-    good += nc >= 5 && nc <= 7;
-    q.max_nc = std::max(q.max_nc, nc);
-  }
-  q.frac_nc_5_7 = static_cast<double>(good) / m.vertex_count();
-  for (index_t f = 0; f < m.face_slots(); ++f) {
-    if (m.face_deleted(f)) continue;
-    for (int k = 0; k < 3; ++k) {
-      const Vec3 a = m.position(m.corner(f, k)), b = m.position(m.corner(f, (k + 1) % 3)),
-                 c = m.position(m.corner(f, (k + 2) % 3));
-      const Vec3 u = b - a, w = c - a;
-      q.min_angle_deg = std::min(q.min_angle_deg, std::atan2(u.cross(w).norm(), u.dot(w)) * 180 / M_PI);
-    }
-  }
+  q.mean_ratio = mq.edge_ratio_mean;
+  q.std_ratio = mq.edge_ratio_std;
+  q.frac_nc_5_7 = mq.frac_valence_5_7;
+  q.min_angle_deg = mq.min_angle_deg;
+  q.max_nc = mq.max_valence;
   return q;
 }
 

@@ -9,5 +9,12 @@ if(ASMESH_CLI_SOURCES)
   set_target_properties(asmesh_cli PROPERTIES OUTPUT_NAME asmesh
                         INSTALL_RPATH "$ORIGIN/${_asmesh_bin_to_lib}")
   target_link_libraries(asmesh_cli PRIVATE asmesh CLI11::CLI11 nlohmann_json::nlohmann_json)
+  # `asmesh simulate` draws its pictures with these scripts: installed into
+  # share/asmesh (found next to the tool), or from the source tree.
+  target_compile_definitions(asmesh_cli PRIVATE
+                             ASMESH_CLI_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")
   install(TARGETS asmesh_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/plot_mesh.py
+                   ${PROJECT_SOURCE_DIR}/tools/plot_timeseries.py
+          DESTINATION ${CMAKE_INSTALL_DATADIR}/asmesh)
 endif()

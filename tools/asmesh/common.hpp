@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json_fwd.hpp>
 
 #include "asmesh/asmesh.h"
 
@@ -124,5 +125,13 @@ std::string one_line(std::string text);
 void register_info(CLI::App& app);
 void register_generate(CLI::App& app);
 void register_convert(CLI::App& app);
+void register_simulate(CLI::App& app);  // simulate.cpp
+void register_remesh(CLI::App& app);    // remesh.cpp
+
+/// asm_mesh_quality of a mesh at the params' alpha (remesh.cpp).
+asm_quality mesh_quality(const Mesh& mesh, const Params& params);
+/// The quality keys of `remesh --json` and `info --alpha --json`: alpha,
+/// edge_ratio_mean/_std/_min/_max, energy, target_nodes (docs/cli.md).
+void add_quality_keys(nlohmann::ordered_json& j, const asm_quality& q, double alpha);
 
 }  // namespace asmcli

@@ -1,4 +1,6 @@
-// `asmesh info FILE [--json]`: counts, measures and mesh quality of a file.
+// `asmesh info FILE [--alpha A] [--json]`: counts, measures and mesh quality
+// of a file; with --alpha also the quality against the optimal edge lengths
+// of that resolution (asm_mesh_quality).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -192,6 +194,14 @@ void print_text(const Json& j) {
   for (const auto& [k, count] : j["valence"].items())
     std::printf(" %s: %zu", k.c_str(), count.get<size_t>());
   std::printf("\n");
+  if (j.contains("alpha")) {
+    std::printf("alpha       %g: l/l0 mean %.4f, std %.4f, min %.4f, max %.4f\n",
+                j["alpha"].get<double>(), j["edge_ratio_mean"].get<double>(),
+                j["edge_ratio_std"].get<double>(), j["edge_ratio_min"].get<double>(),
+                j["edge_ratio_max"].get<double>());
+    std::printf("            energy %.6g; integral of rho0 %.1f nodes\n", j["energy"].get<double>(),
+                j["target_nodes"].get<double>());
+  }
   if (j["surfaces"].get<size_t>() > 1) {
     size_t i = 0;
     for (const Json& s : j["per_surface"])
@@ -213,6 +223,8 @@ void print_text(const Json& j) {
 
 struct InfoOptions {
   std::string path;
+  double alpha = 0.2;
+  CLI::Option* alpha_option = nullptr;  // given: quality against optimal edge lengths
   bool json = false;
 };
 
@@ -229,10 +241,19 @@ void register_info(CLI::App& app) {
       "and refuses anything else with a message naming the element (exit status 1); so\n"
       "'closed' and 'manifold' are true for every file that loads. JSON keys: docs/cli.md.\n");
   sub->add_option("FILE", o.path, "Mesh file")->required();
+  o.alpha_option =
+      sub->add_option("--alpha", o.alpha,
+                      "Also measure edges against the optimal lengths of resolution alpha "
+                      "(l/l0, energy, integral of rho0)")
+          ->type_name("A");
   sub->add_flag("--json", o.json, "Print one JSON object instead (keys: docs/cli.md)");
   sub->callback([opts] {
+    Params params;
+    const bool quality = opts->alpha_option->count() > 0;
+    if (quality) params.set_double(ASM_PARAM_ALPHA, opts->alpha);
     const Mesh mesh = Mesh::read(opts->path);
-    const Json j = describe(opts->path, mesh);
+    Json j = describe(opts->path, mesh);
+    if (quality) add_quality_keys(j, mesh_quality(mesh, params), opts->alpha);
     if (opts->json)
       std::cout << j.dump(2, ' ', false, Json::error_handler_t::replace) << std::endl;
     else

@@ -51,6 +51,8 @@ int main(int argc, char** argv) {
   asmcli::register_info(app);
   asmcli::register_generate(app);
   asmcli::register_convert(app);
+  asmcli::register_simulate(app);
+  asmcli::register_remesh(app);
 
   // The log callback must be in place before the subcommand's callback runs.
   app.parse_complete_callback([&] {

@@ -32,6 +32,7 @@ program test_ownership
   call test_temporaries()
   call test_finalization()
   call test_params_and_series()
+  call test_velocity()
   call report_done('fortran.ownership')
 
 contains
@@ -159,5 +160,22 @@ contains
     s = t                          ! assigning an empty series: s is freed
     call check(.not. s%is_associated(), 's = empty series')
   end subroutine test_params_and_series
+
+  !> Velocity sources: destroy twice, move_from, assignment of an empty one,
+  !> and one left to the final procedure at scope exit.
+  subroutine test_velocity()
+    type(asm_velocity_t) :: a, b, empty, left
+    call a%destroy()
+    call a%create_drops(0.1_c_double, 1.0_c_double)
+    call a%create_drops(0.2_c_double, 2.0_c_double)   ! replaces (frees) the first
+    call b%move_from(a)
+    call b%move_from(b)
+    call check(b%is_associated() .and. .not. a%is_associated(), 'velocity move_from')
+    a = empty
+    b = empty
+    call check(.not. b%is_associated(), 'velocity = empty')
+    call b%destroy()
+    call left%create_drops(0.1_c_double, 1.0_c_double)   ! freed by the final procedure
+  end subroutine test_velocity
 
 end program test_ownership

@@ -6,6 +6,45 @@ module asmesh_test_support
   implicit none
   private
   public :: check, check_close, check_stat, contains_text, tmp_path, tetrahedron, report_done
+  public :: bits, asmref_layout, asmref_restructure_sphere, asmref_drop_step
+
+  ! The C side of the comparisons (support/reference.c): the same calls made
+  ! in C against asmesh.h, and the structs' layouts as C lays them out.
+  interface
+    function asmref_layout(which, size, offsets, cap) result(n) bind(C, name="asmref_layout")
+      import :: c_int32_t, c_size_t
+      integer(c_int32_t), value :: which
+      integer(c_size_t), intent(out) :: size
+      integer(c_size_t), intent(out) :: offsets(*)
+      integer(c_size_t), value :: cap
+      integer(c_size_t) :: n
+    end function
+
+    function asmref_restructure_sphere(level, alpha, xyz, cap, n, report) result(st) &
+        bind(C, name="asmref_restructure_sphere")
+      import :: c_int32_t, c_size_t, c_double, asm_restructure_report
+      integer(c_int32_t), value :: level
+      real(c_double), value :: alpha
+      real(c_double), intent(inout) :: xyz(3, *)
+      integer(c_size_t), value :: cap
+      integer(c_size_t), intent(out) :: n
+      type(asm_restructure_report), intent(inout) :: report
+      integer(c_int32_t) :: st
+    end function
+
+    function asmref_drop_step(level, ca, lambda, dt, xyz, cap, n, time, report) result(st) &
+        bind(C, name="asmref_drop_step")
+      import :: c_int32_t, c_size_t, c_double, asm_step_report
+      integer(c_int32_t), value :: level
+      real(c_double), value :: ca, lambda, dt
+      real(c_double), intent(inout) :: xyz(3, *)
+      integer(c_size_t), value :: cap
+      integer(c_size_t), intent(out) :: n
+      real(c_double), intent(out) :: time
+      type(asm_step_report), intent(inout) :: report
+      integer(c_int32_t) :: st
+    end function
+  end interface
 
   integer, save :: n_checks = 0
 
@@ -69,6 +108,13 @@ contains
     xyz = reshape([0d0, 0d0, 0d0, 1d0, 0d0, 0d0, 0d0, 1d0, 0d0, 0d0, 0d0, 1d0], [3, 4])
     tri = reshape([1, 3, 2, 1, 2, 4, 1, 4, 3, 2, 3, 4], [3, 4])
   end subroutine tetrahedron
+
+  !> The bit patterns of doubles, for comparisons bit for bit.
+  function bits(a) result(b)
+    real(c_double), intent(in) :: a(:, :)
+    integer(c_int64_t) :: b(size(a))
+    b = transfer(a, b)
+  end function bits
 
   subroutine report_done(name)
     character(len=*), intent(in) :: name

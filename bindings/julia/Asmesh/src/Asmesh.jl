@@ -22,9 +22,12 @@ each call does):
 - Handles ([`Mesh`](@ref), [`Params`](@ref), [`Series`](@ref)) are freed by
   the garbage collector or at once by `close` (idempotent); a closed handle
   raises an `AsmeshError` with code `:ASM_E_INVALID_ARGUMENT`.
-- An exception thrown by a Julia callback (radius function, log function) is
-  caught, the C call is aborted cleanly, and the exception is re-thrown once
-  the C call has returned.
+- An exception thrown by a Julia callback (radius, length-scale, velocity or
+  log function) is caught, the C call is aborted cleanly, and the exception
+  is re-thrown once the C call has returned.
+- Length-scale functions registered on a mesh are referenced by the `Mesh`
+  (and shared by its copies and merges, which the C library gives the same
+  registrations), so they live as long as some mesh may call them.
 - Thread safety as in C: distinct handles from distinct threads at once, one
   handle only under the host's own lock.
 """
@@ -38,6 +41,8 @@ include("params.jl")
 include("mesh.jl")
 include("fields.jl")
 include("io.jl")
+include("restructure.jl")
+include("evolve.jl")
 
 """
     WRAPPED
@@ -110,6 +115,24 @@ const WRAPPED = Pair{Symbol,Symbol}[
     :asm_series_create => :Series,
     :asm_series_write => :write_frame,
     :asm_series_destroy => :close,
+    # adaptive restructuring
+    :asm_mesh_add_length_scale => :add_length_scale!,
+    :asm_mesh_clear_length_scales => :clear_length_scales!,
+    :asm_restructure => :restructure!,
+    :asm_geometry_components => :geometry_components,
+    :asm_mesh_geometry => :geometry,
+    :asm_mesh_quality => :quality,
+    # evolution
+    :asm_flow_gradient => :flow_gradient,
+    :asm_velocity_create_linear => :linear_velocity,
+    :asm_velocity_create_callback => :callback_velocity,
+    :asm_velocity_create_drops => :drops_velocity,
+    :asm_velocity_destroy => :close,
+    :asm_mesh_time => :mesh_time,
+    :asm_mesh_set_time => :set_mesh_time!,
+    :asm_mesh_velocities => :velocities,
+    :asm_step => :step!,
+    :asm_advance => :advance!,
 ]
 
 """
@@ -136,7 +159,11 @@ export AsmeshError, BINDING_API_MAJOR,
        field_components, field_flags, field_get, field_set!,
        metadata_set!, metadata_delete!, metadata_get, metadata_count,
        metadata_key, metadata,
-       read_mesh, write_mesh, encode, decode, Series, write_frame
+       read_mesh, write_mesh, encode, decode, Series, write_frame,
+       add_length_scale!, clear_length_scales!, restructure!, RestructureReport,
+       geometry_components, geometry, quality, Quality, MeshView,
+       flow_gradient, Velocity, linear_velocity, callback_velocity, drops_velocity,
+       mesh_time, set_mesh_time!, velocities, step!, advance!, StepReport
 
 function __init__()
     _load_library()

@@ -12,24 +12,18 @@
 # operation cleanly (ASM_E_CALLBACK, handle unchanged); the wrapper then
 # re-throws the stored exception once the C call has returned.
 #
-# Adding a callback-taking wrapper (e.g. a user length scale for
-# asm_restructure):
+# Callbacks that live beyond one C call (the length scales a mesh holds, the
+# function of a velocity source) keep their context in the Julia object that
+# owns the C registration (`Mesh.length_scales`, `Velocity.ctx`), and their
+# trampolines use `_guarded_shared`: the exception goes to task-local
+# storage (a context may be shared by copies of a mesh used on other
+# threads), and `_check_callbacks` re-throws it after the C call.
 #
-#     function _lengths_trampoline(out::Ptr{Cdouble}, xyz::Ptr{Cdouble},
-#                                  n::Csize_t, ud::Ptr{Cvoid})::Cint
-#         _guarded(ud) do f
-#             copyto!(unsafe_wrap(Array, out, Int(n)),
-#                     f(copy(unsafe_wrap(Array, xyz, (3, Int(n))))))
-#         end
-#     end
-#     function restructure!(f, mesh)
-#         _check(_with_context(f) do ud
-#             cb = @cfunction(_lengths_trampoline, Cint,
-#                             (Ptr{Cdouble}, Ptr{Cdouble}, Csize_t, Ptr{Cvoid}))
-#             @asmcall(asm_restructure, Int32, (...), mesh, ..., cb, ud)
-#         end)
-#         return mesh
-#     end
+# Adding a callback-taking wrapper: a top-level trampoline whose body runs
+# inside `_guarded(ud) do f ... end` (see `_radius_trampoline`) and the call
+# inside `_with_context(f) do ud ... end` with `@cfunction(trampoline, Cint,
+# (...))` (see `create_star`); or, for a registration that outlives the
+# call, `_guarded_shared` and `_check_callbacks` (see `add_length_scale!`).
 
 """
     CallbackContext(fn)
@@ -69,6 +63,37 @@ function _with_context(ccall_body, fn)
     err = ctx.error
     err === nothing || throw(err)
     return Int32(status)
+end
+
+const _PENDING_KEY = :asmesh_callback_exception
+
+# As _guarded, for contexts that outlive one C call: the (first) exception
+# is kept in the calling task's local storage, not in the shared context.
+@inline function _guarded_shared(body, ud::Ptr{Cvoid})::Cint
+    ctx = unsafe_pointer_to_objref(ud)::CallbackContext
+    try
+        body(ctx.fn)
+        return Cint(0)
+    catch err
+        tls = task_local_storage()
+        haskey(tls, _PENDING_KEY) || (tls[_PENDING_KEY] = err)
+        return Cint(1)
+    end
+end
+
+# Status of a C call that may have run shared callbacks: re-throws the
+# exception one of them raised during the call, then checks as _check.
+function _check_callbacks(status::Int32)
+    tls = task_local_storage()
+    if haskey(tls, _PENDING_KEY)
+        err = pop!(tls, _PENDING_KEY)
+        # The callback's exception is the one to report; one the log
+        # callback raised during the same call is dropped with it.
+        log = _LOG_CTX[]
+        log === nothing || (log.error = nothing)
+        throw(err)
+    end
+    return _check(status)
 end
 
 # ------------------------------------------------------------ radius (star)

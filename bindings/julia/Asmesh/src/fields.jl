@@ -33,7 +33,7 @@ function field_remove!(m::Mesh, name::AbstractString)
 end
 
 "Number of fields."
-function field_count(m::Mesh)
+function field_count(m::_MeshLike)
     out = Ref{Csize_t}(0)
     _check(@asmcall(asm_mesh_field_count, Int32, (Ptr{Csize_t}, Ptr{Cvoid}), out, m))
     return Int(out[])
@@ -44,7 +44,7 @@ end
 
 Name of field `index` (**1-based**).
 """
-function field_name(m::Mesh, index::Integer)
+function field_name(m::_MeshLike, index::Integer)
     index >= 1 || throw(BoundsError(1:field_count(m), index))
     out = Ref{Cstring}(C_NULL)
     _check(@asmcall(asm_mesh_field_name, Int32, (Ptr{Cstring}, Ptr{Cvoid}, Csize_t),
@@ -53,10 +53,10 @@ function field_name(m::Mesh, index::Integer)
 end
 
 "Names of all fields, in index order."
-field_names(m::Mesh) = [field_name(m, i) for i in 1:field_count(m)]
+field_names(m::_MeshLike) = [field_name(m, i) for i in 1:field_count(m)]
 
 "Number of components of a field."
-function field_components(m::Mesh, name::AbstractString)
+function field_components(m::_MeshLike, name::AbstractString)
     out = Ref{Int32}(0)
     _check(@asmcall(asm_mesh_field_components, Int32, (Ptr{Int32}, Ptr{Cvoid}, Cstring),
                     out, m, name))
@@ -64,7 +64,7 @@ function field_components(m::Mesh, name::AbstractString)
 end
 
 "Flags of a field (`FIELD_CONSERVED` or 0)."
-function field_flags(m::Mesh, name::AbstractString)
+function field_flags(m::_MeshLike, name::AbstractString)
     out = Ref{Int32}(0)
     _check(@asmcall(asm_mesh_field_flags, Int32, (Ptr{Int32}, Ptr{Cvoid}, Cstring),
                     out, m, name))
@@ -77,7 +77,7 @@ end
 A copy of a field's values: a vector of N values for a 1-component field,
 else a c×N matrix (one column per vertex).
 """
-function field_get(m::Mesh, name::AbstractString)
+function field_get(m::_MeshLike, name::AbstractString)
     c = field_components(m, name)
     n = vertex_count(m)
     values = c == 1 ? Vector{Float64}(undef, n) : Matrix{Float64}(undef, c, n)
@@ -130,13 +130,13 @@ end
 A metadata value. Without `default` a missing key throws an `AsmeshError`
 with code `:ASM_E_NOT_FOUND`.
 """
-function metadata_get(m::Mesh, key::AbstractString)
+function metadata_get(m::_MeshLike, key::AbstractString)
     out = Ref{Cstring}(C_NULL)
     _check(@asmcall(asm_mesh_get_metadata, Int32, (Ptr{Cstring}, Ptr{Cvoid}, Cstring), out, m, key))
     return unsafe_string(out[])
 end
 
-function metadata_get(m::Mesh, key::AbstractString, default)
+function metadata_get(m::_MeshLike, key::AbstractString, default)
     try
         return metadata_get(m, key)
     catch err
@@ -146,7 +146,7 @@ function metadata_get(m::Mesh, key::AbstractString, default)
 end
 
 "Number of metadata entries."
-function metadata_count(m::Mesh)
+function metadata_count(m::_MeshLike)
     out = Ref{Csize_t}(0)
     _check(@asmcall(asm_mesh_metadata_count, Int32, (Ptr{Csize_t}, Ptr{Cvoid}), out, m))
     return Int(out[])
@@ -157,7 +157,7 @@ end
 
 Key of metadata entry `index` (**1-based**; entries are sorted by key).
 """
-function metadata_key(m::Mesh, index::Integer)
+function metadata_key(m::_MeshLike, index::Integer)
     index >= 1 || throw(BoundsError(1:metadata_count(m), index))
     out = Ref{Cstring}(C_NULL)
     _check(@asmcall(asm_mesh_metadata_key, Int32, (Ptr{Cstring}, Ptr{Cvoid}, Csize_t),
@@ -170,7 +170,7 @@ end
 
 All metadata entries.
 """
-function metadata(m::Mesh)
+function metadata(m::_MeshLike)
     d = Dict{String,String}()
     for i in 1:metadata_count(m)
         k = metadata_key(m, i)

@@ -13,17 +13,43 @@ copied.
 
 Other constructors: [`create_sphere`](@ref), [`create_ellipsoid`](@ref),
 [`create_star`](@ref), [`read_mesh`](@ref), [`decode`](@ref), `copy`, `merge`.
+
+A mesh also holds (in `length_scales`) the contexts of the Julia functions
+registered with [`add_length_scale!`](@ref): the C mesh points to them, so
+they live as long as the `Mesh` does. `copy` and `merge` (whose C
+counterparts copy the registrations) share them with the new mesh.
 """
 mutable struct Mesh <: Handle
     ptr::Ptr{Cvoid}
+    length_scales::Vector{CallbackContext}
     function Mesh(ptr::Ptr{Cvoid}, ::Val{:own})
-        m = new(ptr)
+        m = new(ptr, CallbackContext[])
         finalizer(close, m)
         return m
     end
 end
 
-_destroy(::Mesh, ptr::Ptr{Cvoid}) = @asmcall(asm_mesh_destroy, Cvoid, (Ptr{Cvoid},), ptr)
+function _destroy(m::Mesh, ptr::Ptr{Cvoid})
+    @asmcall(asm_mesh_destroy, Cvoid, (Ptr{Cvoid},), ptr)
+    empty!(m.length_scales)   # nothing can call them any more
+    return nothing
+end
+
+"""
+    MeshView
+
+A read-only view of the mesh that a length-scale function registered with
+`add_length_scale!(f, m; with_mesh = true)` is asked about (the C
+callback's `const asm_mesh *`). It answers the queries that change nothing
+(`vertex_count`, `vertices`, `triangles`, `field_get`, `metadata_get`, ...)
+during the call only; afterwards it is closed.
+"""
+mutable struct MeshView <: Handle
+    ptr::Ptr{Cvoid}
+end
+
+# Functions that only read a mesh accept a MeshView as well.
+const _MeshLike = Union{Mesh,MeshView}
 
 _new_mesh(create) = _new_handle(create, Mesh)
 
@@ -111,13 +137,15 @@ end
 """
     copy(m::Mesh) -> Mesh
 
-Deep copy with fields and metadata (`asm_mesh_clone`). `deepcopy` does the
-same.
+Deep copy with fields, metadata, time and length-scale functions
+(`asm_mesh_clone`). `deepcopy` does the same.
 """
 function Base.copy(m::Mesh)
-    return _new_mesh() do out
+    c = _new_mesh() do out
         @asmcall(asm_mesh_clone, Int32, (Ptr{Ptr{Cvoid}}, Ptr{Cvoid}), out, m)
     end
+    append!(c.length_scales, m.length_scales)   # the C clone holds them too
+    return c
 end
 Base.deepcopy_internal(m::Mesh, ::IdDict) = copy(m)
 
@@ -127,32 +155,36 @@ Base.deepcopy_internal(m::Mesh, ::IdDict) = copy(m)
 A new mesh with the surfaces of `a` followed by those of `b`
 (`asm_mesh_merge`). Fields present in both with the same number of
 components are kept, others dropped (with a warning to the log callback).
+The result holds both meshes' length-scale functions.
 """
 function Base.merge(a::Mesh, b::Mesh)
-    return _new_mesh() do out
+    m = _new_mesh() do out
         @asmcall(asm_mesh_merge, Int32, (Ptr{Ptr{Cvoid}}, Ptr{Cvoid}, Ptr{Cvoid}), out, a, b)
     end
+    append!(m.length_scales, a.length_scales)   # the C merge holds both meshes' callbacks
+    append!(m.length_scales, b.length_scales)
+    return m
 end
 
-function _count(c_fn::Ptr{Cvoid}, m::Mesh)
+function _count(c_fn::Ptr{Cvoid}, m::_MeshLike)
     out = Ref{Csize_t}(0)
     _check(ccall(c_fn, Int32, (Ptr{Csize_t}, Ptr{Cvoid}), out, m))
     return Int(out[])
 end
 
 "Number of vertices."
-vertex_count(m::Mesh) = _count(_fptr(:asm_mesh_vertex_count), m)
+vertex_count(m::_MeshLike) = _count(_fptr(:asm_mesh_vertex_count), m)
 "Number of triangles."
-triangle_count(m::Mesh) = _count(_fptr(:asm_mesh_triangle_count), m)
+triangle_count(m::_MeshLike) = _count(_fptr(:asm_mesh_triangle_count), m)
 "Number of closed surfaces (connected components)."
-surface_count(m::Mesh) = _count(_fptr(:asm_mesh_surface_count), m)
+surface_count(m::_MeshLike) = _count(_fptr(:asm_mesh_surface_count), m)
 
 """
     vertices(m::Mesh) -> Matrix{Float64}
 
 The vertex coordinates, 3×N (a copy).
 """
-function vertices(m::Mesh)
+function vertices(m::_MeshLike)
     n = vertex_count(m)
     xyz = Matrix{Float64}(undef, 3, n)
     _check(@asmcall(asm_mesh_get_vertices, Int32, (Ptr{Float64}, Csize_t, Ptr{Cvoid}), xyz, n, m))
@@ -164,7 +196,7 @@ end
 
 The triangles, 3×M, as **1-based** vertex indices.
 """
-function triangles(m::Mesh)
+function triangles(m::_MeshLike)
     n = triangle_count(m)
     t = Matrix{Int32}(undef, 3, n)
     _check(@asmcall(asm_mesh_get_triangles, Int32, (Ptr{Int32}, Csize_t, Ptr{Cvoid}), t, n, m))
@@ -178,7 +210,7 @@ end
 The surface of each vertex, **1-based** (surfaces are numbered by their
 lowest vertex index).
 """
-function surface_ids(m::Mesh)
+function surface_ids(m::_MeshLike)
     n = vertex_count(m)
     s = Vector{Int32}(undef, n)
     _check(@asmcall(asm_mesh_get_surface_ids, Int32, (Ptr{Int32}, Csize_t, Ptr{Cvoid}), s, n, m))
@@ -200,7 +232,7 @@ function set_vertices!(m::Mesh, vertices::AbstractMatrix{<:Real})
     return m
 end
 
-function _measure(c_fn::Ptr{Cvoid}, m::Mesh, surface)
+function _measure(c_fn::Ptr{Cvoid}, m::_MeshLike, surface)
     out = Ref{Float64}(0.0)
     _check(ccall(c_fn, Int32, (Ptr{Float64}, Ptr{Cvoid}, Int32), out, m, _surface(surface)))
     return out[]
@@ -211,21 +243,21 @@ end
 
 Area of surface `surface` (1-based) or, for `nothing`, of all surfaces.
 """
-area(m::Mesh, surface = nothing) = _measure(_fptr(:asm_mesh_area), m, surface)
+area(m::_MeshLike, surface = nothing) = _measure(_fptr(:asm_mesh_area), m, surface)
 
 """
     volume(m::Mesh, surface = nothing) -> Float64
 
 Enclosed volume of one surface (1-based) or the sum over all (`nothing`).
 """
-volume(m::Mesh, surface = nothing) = _measure(_fptr(:asm_mesh_volume), m, surface)
+volume(m::_MeshLike, surface = nothing) = _measure(_fptr(:asm_mesh_volume), m, surface)
 
 """
     centroid(m::Mesh, surface = nothing) -> Vector{Float64}
 
 Centroid of the enclosed volume of one surface (1-based) or of all.
 """
-function centroid(m::Mesh, surface = nothing)
+function centroid(m::_MeshLike, surface = nothing)
     out = zeros(3)
     _check(@asmcall(asm_mesh_centroid, Int32, (Ptr{Float64}, Ptr{Cvoid}, Int32),
                     out, m, _surface(surface)))

@@ -8,6 +8,7 @@
 
 using Test
 using Asmesh
+using Libdl
 import Test: record, finish
 
 # ------------------------------------------------------------ counting ---
@@ -84,6 +85,64 @@ function header_functions(path)
     text = join(filter(l -> !startswith(lstrip(l), "#"), split(text, '\n')), '\n')
     return Set(Symbol(m.captures[1]) for m in eachmatch(r"\bASM_API\b[^;{}]*?\b(asm_\w+)\s*\("s, text))
 end
+
+
+"The struct definitions of the header: name => [(field, Julia type), ...]."
+function header_structs(path)
+    text = replace(read(path, String), r"/\*.*?\*/"s => " ")
+    defines = Dict(m.captures[1] => parse(Int, m.captures[2])
+                   for m in eachmatch(r"#define\s+(ASM_\w+)\s+\(?(-?\d+)\)?", text))
+    ctypes = Dict("size_t" => Csize_t, "int64_t" => Int64, "int32_t" => Int32, "double" => Float64)
+    structs = Dict{String,Vector{Pair{Symbol,Type}}}()
+    for m in eachmatch(r"typedef struct (\w+) \{([^}]*)\} (\w+);", text)
+        fields = Pair{Symbol,Type}[]
+        for f in eachmatch(r"(\w+)\s+(\w+)(?:\[(\w+)\])?;", m.captures[2])
+            T = ctypes[f.captures[1]]
+            if f.captures[3] !== nothing
+                n = something(tryparse(Int, f.captures[3]), get(defines, f.captures[3], -1))
+                T = NTuple{n,T}
+            end
+            push!(fields, Symbol(f.captures[2]) => T)
+        end
+        structs[m.captures[1]] = fields
+    end
+    return structs, defines
+end
+
+
+const README = joinpath(@__DIR__, "..", "README.md")
+
+"The ```julia blocks of the README, each with the indented block after the next \"prints\"."
+function readme_examples(path)
+    text = read(path, String)
+    examples = Tuple{String,String}[]
+    for m in eachmatch(r"```julia\n(.*?)```\n(.*?)(?=```|\z)"s, text)
+        p = match(r"prints\n\n((?:    [^\n]*\n)+)", m.captures[2])
+        push!(examples, (m.captures[1], p === nothing ? "" : replace(p.captures[1], r"^    "m => "")))
+    end
+    return examples
+end
+
+"What `code` prints, run in a fresh module."
+function printed_by(code)
+    mod = Module()
+    Core.eval(mod, :(using Asmesh))
+    path = tempname()
+    open(path, "w") do io
+        redirect_stdout(io) do
+            include_string(mod, code)
+        end
+    end
+    text = read(path, String)
+    rm(path)
+    return text
+end
+
+"A function of the loaded libasmesh, looked up directly (raw C calls, not the binding)."
+raw(name::Symbol) = Libdl.dlsym(Libdl.dlopen(Asmesh.library_path()), name)
+
+"The bytes of an isbits value."
+bytes(x) = collect(reinterpret(UInt8, [x]))
 
 # A regular tetrahedron, outward-oriented, with 1-based triangles.
 const TET_V = [1.0 1.0 -1.0 -1.0;
@@ -570,6 +629,323 @@ end
     GC.gc(true)
     GC.gc(true)
     @test vertex_count(create_sphere(0)) == 12
+end
+
+@testset "report structs and constants mirror the header" begin
+    structs, defines = header_structs(HEADER)
+    @test length(structs) >= 3
+    for (c_name, T) in ("asm_restructure_report" => RestructureReport, "asm_quality" => Quality,
+                        "asm_step_report" => StepReport)
+        fields = structs[c_name]
+        @test collect(fieldnames(T)) == first.(fields)
+        @test collect(fieldtypes(T)) == last.(fields)
+        @test isbitstype(T)
+        @test first(fields) == (:struct_size => Csize_t)
+    end
+    @test sizeof(Quality) == 8 * (11 + 16)
+    @test fieldoffset(StepReport, 14) == 100     # reserved_ after the int32 restructure_converged
+    @test Asmesh.VALENCE_BINS == defines["ASM_VALENCE_BINS"]
+    @test Asmesh.MAX_LENGTH_SCALES == defines["ASM_MAX_LENGTH_SCALES"]
+    for (name, v) in Asmesh.GEOMETRY
+        @test defines["ASM_GEOMETRY_" * uppercase(string(name))] == v
+    end
+    @test length(Asmesh.GEOMETRY) == count(k -> startswith(k, "ASM_GEOMETRY_"), keys(defines))
+    for (name, v) in Asmesh.FLOWS
+        @test defines["ASM_FLOW_" * uppercase(string(name))] == v
+    end
+    @test length(Asmesh.FLOWS) == count(k -> startswith(k, "ASM_FLOW_"), keys(defines))
+    # The new parameters come from the library by name.
+    @test paramtype(:time_step_factor) === Float64
+    @test paramtype(:normal_velocity) === Int64
+    @test getparam(nothing, :bem_max_iterations) > 0
+end
+
+@testset "length scales, geometry, quality" begin
+    m = create_sphere(2)
+    n = vertex_count(m)
+    calls = Ref(0)
+    @test add_length_scale!(m) do xyz, normals, curvatures
+        calls[] += 1
+        @test size(xyz) == (3, n) && size(normals) == (3, n) && size(curvatures) == (2, n)
+        [x[3] > 0 ? 0.05 : Inf for x in eachcol(xyz)]
+    end === m
+    l = geometry(m, :length_scale)
+    @test calls[] == 1
+    z = vertices(m)[3, :]
+    @test all(l[z .> 0] .<= 0.05) && all(l[z .<= 0] .> 0.05)
+    @test geometry_components(:normals) == 3
+    @test geometry_components(:curvatures) == 2
+    @test geometry_components(Asmesh.GEOMETRY[:gap]) == 1
+    nrm = geometry(m, :normals)
+    @test size(nrm) == (3, n)
+    @test all(abs.(sum(nrm .* vertices(m); dims = 1) .- 1) .< 1e-2)
+    @test all(abs.(geometry(m, :curvatures) .- 1) .< 0.1)
+    @test all(isinf, geometry(m, :gap))
+    @test geometry(m, 3) isa Vector{Float64}     # ASM_GEOMETRY_MEAN_CURVATURE
+    q = quality(m)
+    @test q isa Quality && calls[] == 2
+    @test q.vertices == n && q.triangles == 2n - 4
+    @test sum(q.valence) == n && q.valence[6] + q.valence[7] == n   # Nc = 5, 6
+    @test 0 < q.min_angle_deg < q.max_angle_deg < 180
+    # with_mesh = true: a read-only view of the mesh, valid during the call.
+    field_add!(m, "h")
+    field_set!(m, "h", fill(0.125, n))
+    seen = Ref{Any}(nothing)
+    clear_length_scales!(m)
+    add_length_scale!(m; with_mesh = true) do view, xyz, normals, curvatures
+        seen[] = view
+        @test vertex_count(view) == size(xyz, 2) && field_names(view) == ["h"]
+        field_get(view, "h")
+    end
+    l = geometry(m, :length_scale)
+    @test all(0 .< l .<= 0.125)
+    @test seen[] isa MeshView && !isopen(seen[])
+    @test throws_code(() -> vertex_count(seen[]), :ASM_E_INVALID_ARGUMENT, "closed")
+    @test_throws MethodError field_set!(seen[], "h", zeros(n))   # read-only
+    @test clear_length_scales!(m) === m
+    @test isempty(m.length_scales)
+    @test all(geometry(m, :length_scale) .> 0.125)
+end
+
+@testset "restructure!: errors and callbacks" begin
+    m = create_sphere(2)
+    v, t = vertices(m), triangles(m)
+    unchanged() = vertices(m) == v && triangles(m) == t
+    @test throws_code(() -> geometry_components(99), :ASM_E_INVALID_ARGUMENT)
+    @test throws_code(() -> geometry(m, 99), :ASM_E_INVALID_ARGUMENT)
+    @test_throws ArgumentError geometry(m, :no_such_quantity)
+    @test throws_code(() -> restructure!(m; params = Params(max_vertices = 20)), :ASM_E_LIMIT)
+    @test unchanged()
+    @test throws_code(() -> setparam!(Params(), :time_step_factor, -1.0), :ASM_E_INVALID_ARGUMENT,
+                      "time_step_factor")
+    # An exception in the length-scale function: re-thrown as is, mesh unchanged.
+    add_length_scale!((xyz, nrm, k) -> throw(CallbackBoom(3)), m)
+    e = try
+        restructure!(m; params = Params(alpha = 0.3))
+    catch err
+        err
+    end
+    @test e isa CallbackBoom && e.n == 3
+    @test unchanged()
+    @test_throws CallbackBoom geometry(m, :length_scale)
+    @test_throws CallbackBoom quality(m)
+    @test geometry(m, :mean_curvature) isa Vector   # needs no length scale
+    clear_length_scales!(m)
+    # Bad lengths are the library's check: ASM_E_CALLBACK naming the vertex.
+    add_length_scale!((xyz, nrm, k) -> [i == 8 ? -1.0 : Inf for i in 1:size(xyz, 2)], m)
+    @test throws_code(() -> restructure!(m), :ASM_E_CALLBACK, "7")
+    @test unchanged()
+    clear_length_scales!(m)
+    add_length_scale!((xyz, nrm, k) -> fill(NaN, size(xyz, 2)), m)
+    @test throws_code(() -> restructure!(m), :ASM_E_CALLBACK)
+    clear_length_scales!(m)
+    add_length_scale!((xyz, nrm, k) -> ones(3), m)               # wrong count
+    @test_throws DimensionMismatch restructure!(m)
+    clear_length_scales!(m)
+    for i in 1:Asmesh.MAX_LENGTH_SCALES
+        add_length_scale!((xyz, nrm, k) -> fill(Inf, size(xyz, 2)), m)
+    end
+    @test throws_code(() -> add_length_scale!((xyz, nrm, k) -> 1.0, m), :ASM_E_LIMIT)
+    @test length(m.length_scales) == Asmesh.MAX_LENGTH_SCALES
+    clear_length_scales!(m)
+    @test unchanged()
+    r = restructure!(m; params = Params(alpha = 0.3))          # nothing left pending
+    @test r isa RestructureReport && r.nodes_out == vertex_count(m)
+end
+
+@testset "copies and merges keep the length-scale functions alive" begin
+    calls = Ref(0)
+    function make()
+        a = create_sphere(1)
+        scale = fill(0.2, vertex_count(a))   # captured by the function only
+        add_length_scale!(a) do xyz, nrm, k
+            calls[] += 1
+            scale[1:size(xyz, 2)]
+        end
+        return copy(a), merge(a, create_sphere(1; center = [4.0, 0.0, 0.0]))
+    end
+    b, c = make()                  # a is garbage now
+    GC.gc(true)
+    GC.gc(true)
+    @test length(b.length_scales) == 1 && length(c.length_scales) == 1
+    @test all(geometry(b, :length_scale) .<= 0.2)
+    @test calls[] == 1
+    @test surface_count(c) == 2
+    @test_throws BoundsError geometry(c, :length_scale)   # the function sees c's 84 nodes
+    @test calls[] == 2
+    close(b)
+    @test isempty(b.length_scales)
+    m = create_sphere(1)
+    for i in 1:5
+        add_length_scale!((xyz, nrm, k) -> fill(Inf, size(xyz, 2)), m)
+    end
+    @test throws_code(() -> merge(m, m), :ASM_E_LIMIT)    # 10 > MAX_LENGTH_SCALES
+end
+
+@testset "restructure! matches the C API bit for bit" begin
+    p = Params(alpha = 0.3, max_threads = 1)
+    m = create_sphere(3)
+    r = restructure!(m; params = p)
+    # The same calls through the raw C symbols.
+    out = Ref{Ptr{Cvoid}}(C_NULL)
+    @test ccall(raw(:asm_mesh_create_sphere), Int32, (Ptr{Ptr{Cvoid}}, Int32, Float64, Ptr{Float64}),
+                out, 3, 1.0, C_NULL) == 0
+    cm = out[]
+    cp = Ref{Ptr{Cvoid}}(C_NULL)
+    @test ccall(raw(:asm_params_create), Int32, (Ptr{Ptr{Cvoid}},), cp) == 0
+    @test ccall(raw(:asm_params_set_double), Int32, (Ptr{Cvoid}, Int32, Float64), cp[], 1, 0.3) == 0
+    @test ccall(raw(:asm_params_set_int), Int32, (Ptr{Cvoid}, Int32, Int64), cp[], 7, 1) == 0
+    buf = zeros(UInt8, 256)
+    buf[1:8] = reinterpret(UInt8, [UInt64(sizeof(RestructureReport))])
+    @test ccall(raw(:asm_restructure), Int32, (Ptr{Cvoid}, Ptr{Cvoid}, Ptr{UInt8}), cm, cp[], buf) == 0
+    nv = Ref{Csize_t}(0)
+    @test ccall(raw(:asm_mesh_vertex_count), Int32, (Ptr{Csize_t}, Ptr{Cvoid}), nv, cm) == 0
+    xyz = Matrix{Float64}(undef, 3, nv[])
+    @test ccall(raw(:asm_mesh_get_vertices), Int32, (Ptr{Float64}, Csize_t, Ptr{Cvoid}), xyz, nv[], cm) == 0
+    ccall(raw(:asm_params_destroy), Cvoid, (Ptr{Cvoid},), cp[])
+    ccall(raw(:asm_mesh_destroy), Cvoid, (Ptr{Cvoid},), cm)
+    @test vertex_count(m) == nv[]
+    @test reinterpret(UInt64, vec(vertices(m))) == reinterpret(UInt64, vec(xyz))
+    # The report: the same bytes as C wrote, up to the wall-clock seconds.
+    k = fieldoffset(RestructureReport, fieldcount(RestructureReport))
+    @test bytes(r)[1:k] == buf[1:k]
+    @test all(iszero, buf[sizeof(RestructureReport)+1:end])   # C wrote no more than struct_size
+    @test r.nodes_in == 642 && r.nodes_out == nv[] < 642 && r.passes >= 1
+end
+
+@testset "flows and velocity sources" begin
+    @test flow_gradient(:shear) == [0.0 1.0 0.0; 0.0 0.0 0.0; 0.0 0.0 0.0]
+    @test flow_gradient(:planar_extension) == [1.0 0.0 0.0; 0.0 -1.0 0.0; 0.0 0.0 0.0]
+    @test flow_gradient(2) == [-0.5 0.0 0.0; 0.0 -0.5 0.0; 0.0 0.0 1.0]   # axisymmetric strain
+    @test flow_gradient(:none) == zeros(3, 3)
+    @test throws_code(() -> flow_gradient(42), :ASM_E_INVALID_ARGUMENT)
+    @test_throws ArgumentError flow_gradient(:swirl)
+    m = create_sphere(1)
+    x = vertices(m)
+    lin = linear_velocity(:shear; u0 = [0.5, -1.0, 2.0])
+    @test velocities(m, lin) == [0.5 .+ x[2, :]'; fill(-1.0, 1, 42); fill(2.0, 1, 42)]
+    G = [0.0 0.0 3.0; 0.0 0.0 0.0; 0.0 0.0 0.0]     # u = 3 z e_x: rows of G are du_i
+    @test velocities(m, linear_velocity(G)) == [3 .* x[3, :]'; zeros(2, 42)]
+    times = Float64[]
+    cb = callback_velocity((p, t) -> (push!(times, t); p .* 2))
+    @test set_mesh_time!(m, 1.25) === m
+    @test mesh_time(m) == 1.25
+    @test velocities(m, cb) == 2 .* x
+    @test times == [1.25]
+    @test mesh_time(copy(m)) == 1.25
+    d = drops_velocity(:shear; capillary_number = 0.1, viscosity_ratio = 2.0)
+    @test d isa Velocity && isopen(d)
+    close(d)
+    close(d)
+    @test throws_code(() -> velocities(m, d), :ASM_E_INVALID_ARGUMENT, "closed")
+    @test_throws ArgumentError deepcopy(lin)
+    @test drops_velocity(; capillary_number = 0.0) isa Velocity   # relaxation, no imposed flow
+end
+
+@testset "step!: errors and callbacks" begin
+    m = create_sphere(2)
+    v, t = vertices(m), triangles(m)
+    unchanged() = vertices(m) == v && triangles(m) == t && mesh_time(m) == 0.0
+    @test throws_code(() -> drops_velocity(:shear; capillary_number = 0.1, viscosity_ratio = -1.0),
+                      :ASM_E_INVALID_ARGUMENT)
+    @test throws_code(() -> linear_velocity([NaN 0 0; 0 0 0; 0 0 0]), :ASM_E_INVALID_ARGUMENT)
+    @test_throws DimensionMismatch linear_velocity(zeros(2, 2))
+    @test throws_code(() -> set_mesh_time!(m, Inf), :ASM_E_INVALID_ARGUMENT)
+    calm = linear_velocity(:none)
+    @test throws_code(() -> step!(m, calm, -0.1), :ASM_E_INVALID_ARGUMENT)
+    @test unchanged()
+    # An exception in the velocity function: re-thrown as is, mesh unchanged.
+    boom = callback_velocity((p, t) -> throw(CallbackBoom(11)))
+    e = try
+        step!(m, boom, 0.01)
+    catch err
+        err
+    end
+    @test e isa CallbackBoom && e.n == 11
+    @test unchanged()
+    @test_throws CallbackBoom velocities(m, boom)
+    @test_throws DimensionMismatch step!(m, callback_velocity((p, t) -> zeros(3)), 0.01)
+    @test throws_code(() -> step!(m, callback_velocity((p, t) -> fill(NaN, size(p))), 0.01),
+                      :ASM_E_CALLBACK)
+    @test unchanged()
+    # A throwing length scale fails a step the same way.
+    add_length_scale!((xyz, nrm, k) -> throw(CallbackBoom(12)), m)
+    @test_throws CallbackBoom step!(m, calm, 0.01)
+    @test unchanged()
+    clear_length_scales!(m)
+    @test step!(m, calm, 0.01).steps == 1      # nothing left pending
+end
+
+@testset "step! and advance! move a drop" begin
+    m = create_sphere(2)
+    right = callback_velocity((p, t) -> repeat([1.0, 0.0, 0.0], 1, size(p, 2)))
+    r = step!(m, right, 0.1)
+    @test r isa StepReport && r.steps == 1 && r.dt == 0.1
+    @test r.time ≈ 0.1 && mesh_time(m) == r.time
+    @test r.vertices == vertex_count(m)
+    @test centroid(m)[1] ≈ 0.1 atol = 1e-3
+    @test r.volume ≈ volume(m)
+    r = advance!(m, right, 0.3)
+    @test r.steps >= 1 && mesh_time(m) == 0.3
+    @test centroid(m)[1] ≈ 0.3 atol = 1e-2
+    @test throws_code(() -> advance!(m, right, 10.0; max_steps = 2,
+                                     params = Params(time_step_factor = 1e-3)), :ASM_E_LIMIT)
+    @test 0.3 < mesh_time(m) < 10
+end
+
+@testset "step! of a drop matches the C API bit for bit" begin
+    m = create_sphere(2)
+    d = drops_velocity(:shear; capillary_number = 0.1, viscosity_ratio = 1.0)
+    r = step!(m, d, 0.01; params = Params(max_threads = 1))
+    # The same calls through the raw C symbols.
+    out = Ref{Ptr{Cvoid}}(C_NULL)
+    @test ccall(raw(:asm_mesh_create_sphere), Int32, (Ptr{Ptr{Cvoid}}, Int32, Float64, Ptr{Float64}),
+                out, 2, 1.0, C_NULL) == 0
+    cm = out[]
+    cp = Ref{Ptr{Cvoid}}(C_NULL)
+    @test ccall(raw(:asm_params_create), Int32, (Ptr{Ptr{Cvoid}},), cp) == 0
+    @test ccall(raw(:asm_params_set_int), Int32, (Ptr{Cvoid}, Int32, Int64), cp[], 7, 1) == 0
+    g = zeros(9)
+    @test ccall(raw(:asm_flow_gradient), Int32, (Ptr{Float64}, Int32), g, 1) == 0
+    cv = Ref{Ptr{Cvoid}}(C_NULL)
+    @test ccall(raw(:asm_velocity_create_drops), Int32, (Ptr{Ptr{Cvoid}}, Ptr{Float64}, Float64, Float64),
+                cv, g, 0.1, 1.0) == 0
+    buf = zeros(UInt8, 256)
+    buf[1:8] = reinterpret(UInt8, [UInt64(sizeof(StepReport))])
+    @test ccall(raw(:asm_step), Int32, (Ptr{Cvoid}, Ptr{Cvoid}, Ptr{Cvoid}, Float64, Ptr{UInt8}),
+                cm, cp[], cv[], 0.01, buf) == 0
+    nv = Ref{Csize_t}(0)
+    @test ccall(raw(:asm_mesh_vertex_count), Int32, (Ptr{Csize_t}, Ptr{Cvoid}), nv, cm) == 0
+    xyz = Matrix{Float64}(undef, 3, nv[])
+    @test ccall(raw(:asm_mesh_get_vertices), Int32, (Ptr{Float64}, Csize_t, Ptr{Cvoid}), xyz, nv[], cm) == 0
+    t = Ref(0.0)
+    @test ccall(raw(:asm_mesh_time), Int32, (Ptr{Float64}, Ptr{Cvoid}), t, cm) == 0
+    ccall(raw(:asm_velocity_destroy), Cvoid, (Ptr{Cvoid},), cv[])
+    ccall(raw(:asm_params_destroy), Cvoid, (Ptr{Cvoid},), cp[])
+    ccall(raw(:asm_mesh_destroy), Cvoid, (Ptr{Cvoid},), cm)
+    @test vertex_count(m) == nv[]
+    @test reinterpret(UInt64, vec(vertices(m))) == reinterpret(UInt64, vec(xyz))
+    @test mesh_time(m) === t[] && r.time == 0.01
+    k = fieldoffset(StepReport, fieldcount(StepReport) - 1)   # up to the two timings
+    @test bytes(r)[1:k] == buf[1:k]
+    @test r.max_speed > 0 && r.steps == 1
+end
+
+@testset "the README's examples run as shown" begin
+    examples = readme_examples(README)
+    @test length(examples) >= 2
+    for (i, (code, shown)) in enumerate(examples)
+        @test !isempty(shown)
+        out = printed_by(code)
+        if i == 1
+            @test out == shown          # the basics: exactly
+        else
+            # Node counts and passes depend on the remesher's details.
+            mask(t) = replace(t, r"[0-9]+" => "#")
+            @test mask(out) == mask(shown)
+            mask(out) == mask(shown) || println("  README example $i printed:\n", out)
+        end
+    end
 end
 
 end # top-level testset

@@ -59,7 +59,11 @@ pub const ASM_PARAM_MAX_VERTICES: i32 = 8;
 pub const ASM_PARAM_DRACO_BITS: i32 = 9;
 pub const ASM_PARAM_DRACO_SPEED: i32 = 10;
 pub const ASM_PARAM_PLY_ASCII: i32 = 11;
-pub const ASM_PARAM_COUNT_: i32 = 12;
+pub const ASM_PARAM_TIME_STEP_FACTOR: i32 = 12;
+pub const ASM_PARAM_BEM_TOLERANCE: i32 = 13;
+pub const ASM_PARAM_BEM_MAX_ITERATIONS: i32 = 14;
+pub const ASM_PARAM_NORMAL_VELOCITY: i32 = 15;
+pub const ASM_PARAM_COUNT_: i32 = 16;
 
 pub const ASM_PARAM_TYPE_DOUBLE: i32 = 1;
 pub const ASM_PARAM_TYPE_INT: i32 = 2;
@@ -77,6 +81,29 @@ pub const ASM_FORMAT_OFF: i32 = 2;
 pub const ASM_FORMAT_PLY: i32 = 3;
 pub const ASM_FORMAT_VTP: i32 = 4;
 pub const ASM_FORMAT_DRACO: i32 = 5;
+
+// ------------------------------------------------- restructuring, geometry --
+
+/// Most length-scale callbacks one mesh holds.
+pub const ASM_MAX_LENGTH_SCALES: usize = 8;
+
+pub const ASM_GEOMETRY_NORMALS: i32 = 1;
+pub const ASM_GEOMETRY_CURVATURES: i32 = 2;
+pub const ASM_GEOMETRY_MEAN_CURVATURE: i32 = 3;
+pub const ASM_GEOMETRY_LENGTH_SCALE: i32 = 4;
+pub const ASM_GEOMETRY_DENSITY: i32 = 5;
+pub const ASM_GEOMETRY_EDGE_LENGTH: i32 = 6;
+pub const ASM_GEOMETRY_GAP: i32 = 7;
+
+/// Bins of `asm_quality::valence` (the last counts Nc >= ASM_VALENCE_BINS - 1).
+pub const ASM_VALENCE_BINS: usize = 16;
+
+// ------------------------------------------------------------------ flows --
+
+pub const ASM_FLOW_NONE: i32 = 0;
+pub const ASM_FLOW_SHEAR: i32 = 1;
+pub const ASM_FLOW_AXISYMMETRIC_STRAIN: i32 = 2;
+pub const ASM_FLOW_PLANAR_EXTENSION: i32 = 3;
 
 // ----------------------------------------------------------- opaque handles --
 
@@ -101,6 +128,80 @@ pub struct asm_series {
     _marker: PhantomData<(*mut u8, PhantomPinned)>,
 }
 
+/// Opaque velocity source of `asm_step` (`asm_velocity *`).
+#[repr(C)]
+pub struct asm_velocity {
+    _private: [u8; 0],
+    _marker: PhantomData<(*mut u8, PhantomPinned)>,
+}
+
+// ----------------------------------------------------------------- structs --
+//
+// Mirrors of the header's report structs, field for field (the test
+// header_sync compares names, types and order). Set `struct_size` to
+// `size_of::<T>()` before passing one to the library.
+
+/// Report of `asm_restructure`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct asm_restructure_report {
+    pub struct_size: usize,
+    pub nodes_in: i64,
+    pub nodes_out: i64,
+    pub nodes_added: i64,
+    pub nodes_removed: i64,
+    pub flips: i64,
+    pub relax_iterations: i64,
+    pub passes: i32,
+    pub converged: i32,
+    pub energy_before: f64,
+    pub energy_after: f64,
+    pub max_tension: f64,
+    pub max_speed: f64,
+    pub target_nodes: f64,
+    pub seconds: f64,
+}
+
+/// Mesh quality of `asm_mesh_quality`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct asm_quality {
+    pub struct_size: usize,
+    pub vertices: i64,
+    pub triangles: i64,
+    pub edge_ratio_mean: f64,
+    pub edge_ratio_std: f64,
+    pub edge_ratio_min: f64,
+    pub edge_ratio_max: f64,
+    pub min_angle_deg: f64,
+    pub max_angle_deg: f64,
+    pub energy: f64,
+    pub target_nodes: f64,
+    pub valence: [i64; ASM_VALENCE_BINS],
+}
+
+/// Report of `asm_step` / `asm_advance`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct asm_step_report {
+    pub struct_size: usize,
+    pub time: f64,
+    pub dt: f64,
+    pub steps: i64,
+    pub vertices: i64,
+    pub iterations: i64,
+    pub residual: f64,
+    pub max_speed: f64,
+    pub volume: f64,
+    pub nodes_added: i64,
+    pub nodes_removed: i64,
+    pub flips: i64,
+    pub restructure_converged: i32,
+    pub reserved_: i32,
+    pub seconds_velocity: f64,
+    pub seconds_restructure: f64,
+}
+
 // --------------------------------------------------------------- callbacks --
 
 /// `asm_log_fn`: level is one of `ASM_LOG_*`; message is valid only during the call.
@@ -110,6 +211,31 @@ pub type asm_log_fn =
 /// `asm_radius_fn`: writes `n` radii for `n` unit directions; 0 = success.
 pub type asm_radius_fn = Option<
     unsafe extern "C" fn(out_r: *mut f64, dirs: *const f64, n: usize, user_data: *mut c_void) -> c_int,
+>;
+
+/// `asm_length_scale_fn`: writes `n` lengths (arriving as +inf) for the
+/// mesh's `n` vertices; 0 = success.
+pub type asm_length_scale_fn = Option<
+    unsafe extern "C" fn(
+        out_length: *mut f64,
+        mesh: *const asm_mesh,
+        xyz: *const f64,
+        normals: *const f64,
+        curvatures: *const f64,
+        n: usize,
+        user_data: *mut c_void,
+    ) -> c_int,
+>;
+
+/// `asm_velocity_fn`: writes `3 n` velocities at `n` points at `time`; 0 = success.
+pub type asm_velocity_fn = Option<
+    unsafe extern "C" fn(
+        out_u: *mut f64,
+        xyz: *const f64,
+        n: usize,
+        time: f64,
+        user_data: *mut c_void,
+    ) -> c_int,
 >;
 
 // --------------------------------------------------------------- functions --
@@ -249,4 +375,74 @@ extern "C" {
     ) -> asm_status;
     pub fn asm_series_write(series: *mut asm_series, mesh: *const asm_mesh, time: f64) -> asm_status;
     pub fn asm_series_destroy(series: *mut asm_series);
+
+    // Adaptive restructuring.
+    pub fn asm_mesh_add_length_scale(
+        mesh: *mut asm_mesh,
+        r#fn: asm_length_scale_fn,
+        user_data: *mut c_void,
+    ) -> asm_status;
+    pub fn asm_mesh_clear_length_scales(mesh: *mut asm_mesh) -> asm_status;
+    pub fn asm_restructure(
+        mesh: *mut asm_mesh,
+        params: *const asm_params,
+        report: *mut asm_restructure_report,
+    ) -> asm_status;
+    pub fn asm_geometry_components(out: *mut i32, quantity: i32) -> asm_status;
+    pub fn asm_mesh_geometry(
+        out: *mut f64,
+        capacity: usize,
+        mesh: *const asm_mesh,
+        params: *const asm_params,
+        quantity: i32,
+    ) -> asm_status;
+    pub fn asm_mesh_quality(
+        out: *mut asm_quality,
+        mesh: *const asm_mesh,
+        params: *const asm_params,
+    ) -> asm_status;
+
+    // Evolution.
+    pub fn asm_flow_gradient(out: *mut f64, flow: i32) -> asm_status;
+    pub fn asm_velocity_create_linear(
+        out: *mut *mut asm_velocity,
+        gradient: *const f64,
+        u0: *const f64,
+    ) -> asm_status;
+    pub fn asm_velocity_create_callback(
+        out: *mut *mut asm_velocity,
+        r#fn: asm_velocity_fn,
+        user_data: *mut c_void,
+    ) -> asm_status;
+    pub fn asm_velocity_create_drops(
+        out: *mut *mut asm_velocity,
+        gradient: *const f64,
+        capillary_number: f64,
+        viscosity_ratio: f64,
+    ) -> asm_status;
+    pub fn asm_velocity_destroy(velocity: *mut asm_velocity);
+    pub fn asm_mesh_time(out: *mut f64, mesh: *const asm_mesh) -> asm_status;
+    pub fn asm_mesh_set_time(mesh: *mut asm_mesh, time: f64) -> asm_status;
+    pub fn asm_mesh_velocities(
+        out: *mut f64,
+        capacity: usize,
+        mesh: *const asm_mesh,
+        params: *const asm_params,
+        velocity: *const asm_velocity,
+    ) -> asm_status;
+    pub fn asm_step(
+        mesh: *mut asm_mesh,
+        params: *const asm_params,
+        velocity: *const asm_velocity,
+        dt: f64,
+        report: *mut asm_step_report,
+    ) -> asm_status;
+    pub fn asm_advance(
+        mesh: *mut asm_mesh,
+        params: *const asm_params,
+        velocity: *const asm_velocity,
+        t_end: f64,
+        max_steps: i64,
+        report: *mut asm_step_report,
+    ) -> asm_status;
 }

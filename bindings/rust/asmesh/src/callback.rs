@@ -14,6 +14,7 @@ pub type CallbackResult = std::result::Result<(), Box<dyn std::error::Error + Se
 
 thread_local! {
     static PENDING_PANIC: RefCell<Option<Box<dyn Any + Send + 'static>>> = const { RefCell::new(None) };
+    static PENDING_DETAIL: RefCell<Option<String>> = const { RefCell::new(None) };
 }
 
 /// Parks a panic payload (the first one wins until it is resumed).
@@ -46,5 +47,33 @@ pub(crate) fn run(error: &mut Option<String>, body: impl FnOnce() -> CallbackRes
             park_panic(payload);
             1
         }
+    }
+}
+
+/// Runs the body of a callback whose context is shared (length scales,
+/// velocity sources): as [`run`], but the message of an `Err` is parked in
+/// a thread-local slot, for [`check_callbacks`] to append to the error.
+pub(crate) fn run_shared(body: impl FnOnce() -> CallbackResult) -> c_int {
+    let mut error = None;
+    let rc = run(&mut error, body);
+    if let Some(message) = error {
+        PENDING_DETAIL.with(|slot| {
+            let mut slot = slot.borrow_mut();
+            if slot.is_none() {
+                *slot = Some(message);
+            }
+        });
+    }
+    rc
+}
+
+/// Status of a C call that may have run shared callbacks -> Result: resumes
+/// a parked panic, and appends a parked callback message to an
+/// ASM_E_CALLBACK error. Clears both slots either way.
+pub(crate) fn check_callbacks(code: crate::sys::asm_status) -> crate::Result<()> {
+    let detail = PENDING_DETAIL.with(|slot| slot.borrow_mut().take());
+    match (crate::error::check(code), detail) {
+        (Err(e), Some(d)) if e.status() == crate::Status::Callback => Err(e.with_detail(&d)),
+        (r, _) => r,
     }
 }

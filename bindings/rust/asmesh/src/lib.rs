@@ -22,6 +22,9 @@
 //!   panics never unwinds into C: the panic is caught in the trampoline,
 //!   the library is told to stop, and the panic is resumed (with
 //!   `std::panic::resume_unwind`) once the C call has returned.
+//! * Length-scale closures ([`Mesh::add_length_scale`]) live as long as the
+//!   mesh holds them: they are reference-counted, and clones and merges of
+//!   the mesh (which copy the C registrations) share them.
 //!
 //! Adding a wrapper for a new C function: declare it in `asmesh-sys` (the
 //! test `header_sync` insists), then a method that calls it inside `unsafe`
@@ -30,19 +33,23 @@
 
 mod callback;
 mod error;
+mod evolve;
 mod io;
 mod log;
 mod mesh;
 mod params;
+mod restructure;
 mod util;
 
 pub use asmesh_sys as sys;
 pub use callback::CallbackResult;
 pub use error::{last_error_message, status_string, Error, Result, Status};
+pub use evolve::{flow_gradient, Flow, StepReport, Velocity};
 pub use io::{Format, Series};
 pub use log::{clear_log_callback, set_log_callback, LogLevel};
 pub use mesh::{FieldFlags, Mesh, Surface};
 pub use params::{Param, ParamType, Params};
+pub use restructure::{geometry_components, Geometry, LengthScaleInput, MeshRef, Quality, RestructureReport};
 
 /// Run-time library version as MAJOR*10000 + MINOR*100 + PATCH.
 pub fn version() -> u32 {

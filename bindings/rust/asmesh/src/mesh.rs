@@ -8,6 +8,7 @@ use std::ptr::{self, NonNull};
 
 use crate::callback::{self, CallbackResult};
 use crate::error::{check, infallible, Error, Result, Status};
+use crate::restructure::LengthScaleRef;
 use crate::sys;
 use crate::util::{cstring, owned_string};
 
@@ -58,11 +59,20 @@ impl BitOr for FieldFlags {
 /// One or more closed, oriented, manifold triangulated surfaces with named
 /// vertex fields and metadata (`asm_mesh`). Freed on drop. `Send`, not
 /// `Sync` (see the crate documentation).
+///
+/// The mesh also owns the closures registered with
+/// [`add_length_scale`](Self::add_length_scale): the C mesh holds pointers to
+/// them, and `asm_mesh_clone` / `asm_mesh_merge` copy those registrations, so
+/// each closure is reference-counted (`Arc`) and every `Mesh` whose C mesh
+/// may hold it keeps a reference: clones share the closures of their source,
+/// merges those of both inputs.
 pub struct Mesh {
     raw: NonNull<sys::asm_mesh>,
+    pub(crate) length_scales: Vec<LengthScaleRef>,
 }
 
-// SAFETY: an asm_mesh may be used from any one thread at a time.
+// SAFETY: an asm_mesh may be used from any one thread at a time; the
+// length-scale closures it holds are Send + Sync.
 unsafe impl Send for Mesh {}
 
 /// Wraps the `out` of a successful create-like call.
@@ -70,6 +80,7 @@ fn adopt(code: sys::asm_status, raw: *mut sys::asm_mesh) -> Result<Mesh> {
     check(code)?;
     Ok(Mesh {
         raw: NonNull::new(raw).expect("asmesh returned ASM_OK and a NULL mesh"),
+        length_scales: Vec::new(),
     })
 }
 
@@ -203,20 +214,27 @@ impl Mesh {
         })
     }
 
-    /// Deep copy with fields and metadata (`asm_mesh_clone`). `Clone` does
-    /// the same and panics only when out of memory.
+    /// Deep copy with fields, metadata, simulation time and length-scale
+    /// callbacks (`asm_mesh_clone`; the copy shares the closures). `Clone`
+    /// does the same and panics only when out of memory.
     pub fn try_clone(&self) -> Result<Mesh> {
         let mut raw = ptr::null_mut();
         let code = unsafe { sys::asm_mesh_clone(&mut raw, self.as_ptr()) };
-        adopt(code, raw)
+        let mut m = adopt(code, raw)?;
+        m.length_scales = self.length_scales.clone();
+        Ok(m)
     }
 
     /// The surfaces of `b` added to a copy of `a`. Fields in both with the
-    /// same components are kept, others dropped (logged as a warning).
+    /// same components are kept, others dropped (logged as a warning). The
+    /// result keeps the length-scale closures of both inputs alive for as
+    /// long as the C mesh may hold them.
     pub fn merge(a: &Mesh, b: &Mesh) -> Result<Mesh> {
         let mut raw = ptr::null_mut();
         let code = unsafe { sys::asm_mesh_merge(&mut raw, a.as_ptr(), b.as_ptr()) };
-        adopt(code, raw)
+        let mut m = adopt(code, raw)?;
+        m.length_scales = a.length_scales.iter().chain(&b.length_scales).cloned().collect();
+        Ok(m)
     }
 
     /// Number of vertices.
@@ -456,19 +474,26 @@ impl Mesh {
         self.raw.as_ptr()
     }
 
-    /// Gives up ownership; free the result with `asm_mesh_destroy`.
+    /// Gives up ownership; free the result with `asm_mesh_destroy`. The
+    /// length-scale closures registered on the mesh are leaked (the C mesh,
+    /// and any copy C makes of it, may call them at any later time).
     pub fn into_raw(self) -> *mut sys::asm_mesh {
-        let p = self.raw.as_ptr();
-        std::mem::forget(self);
-        p
+        let mut this = std::mem::ManuallyDrop::new(self);
+        std::mem::forget(std::mem::take(&mut this.length_scales));
+        this.raw.as_ptr()
     }
 
     /// Takes ownership of a handle made by the C API.
     ///
     /// # Safety
-    /// `raw` is a live asm_mesh that nothing else frees or uses concurrently.
+    /// `raw` is a live asm_mesh that nothing else frees or uses concurrently,
+    /// and the `user_data` of every length-scale callback registered on it
+    /// outlives it.
     pub unsafe fn from_raw(raw: NonNull<sys::asm_mesh>) -> Mesh {
-        Mesh { raw }
+        Mesh {
+            raw,
+            length_scales: Vec::new(),
+        }
     }
 }
 
@@ -481,6 +506,8 @@ impl Clone for Mesh {
 
 impl Drop for Mesh {
     fn drop(&mut self) {
+        // The C mesh goes first; the closures it pointed to after it (fields
+        // drop after this body).
         unsafe { sys::asm_mesh_destroy(self.raw.as_ptr()) }
     }
 }

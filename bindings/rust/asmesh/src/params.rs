@@ -41,6 +41,14 @@ impl Param {
     pub const DRACO_SPEED: Param = Param(sys::ASM_PARAM_DRACO_SPEED);
     /// int, 1 = write ASCII PLY; 0
     pub const PLY_ASCII: Param = Param(sys::ASM_PARAM_PLY_ASCII);
+    /// double, C in dt = C l_min (`Mesh::step` with dt = 0)
+    pub const TIME_STEP_FACTOR: Param = Param(sys::ASM_PARAM_TIME_STEP_FACTOR);
+    /// double, relative residual of the drop solver
+    pub const BEM_TOLERANCE: Param = Param(sys::ASM_PARAM_BEM_TOLERANCE);
+    /// int, cap on the drop solver's iterations
+    pub const BEM_MAX_ITERATIONS: Param = Param(sys::ASM_PARAM_BEM_MAX_ITERATIONS);
+    /// int, 1 = move nodes with n (n . u) only; 0 = with u
+    pub const NORMAL_VELOCITY: Param = Param(sys::ASM_PARAM_NORMAL_VELOCITY);
 
     /// The library's lower-case name ("alpha", ...), `None` for an unknown key.
     pub fn name(self) -> Option<&'static str> {

@@ -156,7 +156,8 @@ fn bad_parameters() {
     );
     expect(p.get_int(Param::ALPHA), Status::InvalidArgument, &["get_double"]);
     expect(Param(0).bounds(), Status::InvalidArgument, &[]);
-    expect(Param(12).kind(), Status::InvalidArgument, &["12"]);
-    expect(Param(12).default_double(), Status::InvalidArgument, &[]);
-    expect(Param(12).default_int(), Status::InvalidArgument, &[]);
+    let unknown = Param(asmesh::sys::ASM_PARAM_COUNT_); // one past the last key
+    expect(unknown.kind(), Status::InvalidArgument, &["16"]);
+    expect(unknown.default_double(), Status::InvalidArgument, &[]);
+    expect(unknown.default_int(), Status::InvalidArgument, &[]);
 }

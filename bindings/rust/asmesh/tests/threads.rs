@@ -1,5 +1,5 @@
 //! Handles are Send but not Sync.
-use asmesh::{Mesh, Params, Series, Surface};
+use asmesh::{Mesh, Params, Series, Surface, Velocity};
 use std::sync::{Arc, Mutex};
 
 fn assert_send<T: Send>() {}
@@ -19,9 +19,11 @@ fn handles_are_send_not_sync() {
     assert_send::<Mesh>();
     assert_send::<Params>();
     assert_send::<Series>();
+    assert_send::<Velocity<'static>>();
     <Mesh as NotSync<_>>::check();
     <Params as NotSync<_>>::check();
     <Series as NotSync<_>>::check();
+    <Velocity<'static> as NotSync<_>>::check();
 }
 
 #[test]

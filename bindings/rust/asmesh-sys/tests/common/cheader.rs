@@ -29,6 +29,9 @@ pub struct Api {
     pub aliases: BTreeMap<String, String>,
     pub opaque: Vec<String>,
     pub constants: BTreeMap<String, i64>,
+    /// Structs with fields: (field name, type) in declaration order, arrays
+    /// as "[T; N]" with N resolved to a number.
+    pub structs: BTreeMap<String, Vec<(String, String)>>,
 }
 
 /// The header: $ASMESH_HEADER, else $ASMESH_INCLUDE_DIR/asmesh/asmesh.h,
@@ -192,6 +195,69 @@ fn c_params(inner: &str) -> Vec<(String, String)> {
     split_params(inner).iter().map(|p| c_param(p)).collect()
 }
 
+/// "ASM_VALENCE_BINS" or "16" -> 16, through the constants parsed so far.
+fn array_length(len: &str, constants: &BTreeMap<String, i64>) -> i64 {
+    let len = len.trim();
+    len.parse()
+        .ok()
+        .or_else(|| constants.get(len).copied())
+        .unwrap_or_else(|| panic!("array length '{len}' is neither a number nor a known constant"))
+}
+
+/// Removes every `typedef struct T { fields } T;` from `body` into
+/// api.structs (field types in Rust spelling) and returns the rest.
+fn extract_c_structs(body: &str, api: &mut Api) -> String {
+    let mut rest = String::new();
+    let mut s = body;
+    while let Some(start) = s.find("typedef struct") {
+        let (before, from) = s.split_at(start);
+        let semi = from.find(';').unwrap_or(from.len());
+        let brace = from.find('{');
+        match brace {
+            Some(b) if b < semi => {
+                rest.push_str(before);
+                let tag = collapse(&from["typedef struct".len()..b]);
+                let close = from.find('}').expect("struct without '}'");
+                let end = from[close..].find(';').expect("struct without ';'") + close;
+                let name = collapse(&from[close + 1..end]);
+                assert_eq!(
+                    tag, name,
+                    "typedef struct {tag} {{...}} {name}: tag and name differ"
+                );
+                let mut fields = Vec::new();
+                for decl in from[b + 1..close].split(';') {
+                    let decl = collapse(decl);
+                    if decl.is_empty() {
+                        continue;
+                    }
+                    if let Some(open) = decl.find('[') {
+                        let close_b = decl.find(']').expect("array field without ']'");
+                        let n = array_length(&decl[open + 1..close_b], &api.constants);
+                        let (fname, ty) = c_param(&decl[..open]);
+                        fields.push((fname, format!("[{ty}; {n}]")));
+                    } else {
+                        fields.push(c_param(&decl));
+                    }
+                }
+                api.structs.insert(name, fields);
+                s = &from[end + 1..];
+            }
+            _ => {
+                rest.push_str(before);
+                rest.push_str(&from[..semi.min(from.len())]);
+                s = &from[semi.min(from.len())..];
+                if s.is_empty() {
+                    break;
+                }
+                rest.push(';');
+                s = &s[1..];
+            }
+        }
+    }
+    rest.push_str(s);
+    rest
+}
+
 /// Parses the public header.
 pub fn parse_c_header(text: &str) -> Api {
     let mut api = Api::default();
@@ -215,6 +281,7 @@ pub fn parse_c_header(text: &str) -> Api {
         body.push_str(line);
         body.push('\n');
     }
+    let body = extract_c_structs(&body, &mut api);
     let body = body.replace("extern \"C\" {", " ").replace('}', " ");
     for stmt in body.split(';') {
         let s = collapse(stmt);
@@ -342,6 +409,7 @@ fn rust_signature(after_name: &str) -> Signature {
 pub fn parse_rust_sys(text: &str) -> Api {
     let mut api = Api::default();
     let text = strip_comments(text);
+    let (text, struct_texts) = extract_rust_structs(&text);
     // Drop attributes.
     let mut clean = String::new();
     for line in text.lines() {
@@ -396,5 +464,70 @@ pub fn parse_rust_sys(text: &str) -> Api {
             api.opaque.push(name.to_string());
         }
     }
+    for (name, inner) in struct_texts {
+        let mut fields = Vec::new();
+        for f in split_params(&collapse(&inner)) {
+            let (n, t) = f
+                .split_once(':')
+                .unwrap_or_else(|| panic!("struct {name}: field without a type: '{f}'"));
+            let n = n.trim().trim_start_matches("pub ").trim().to_string();
+            let t = t.trim();
+            let t = match t.strip_prefix('[').and_then(|a| a.strip_suffix(']')) {
+                Some(arr) => {
+                    let (elem, len) = arr.split_once(';').expect("array type without ';'");
+                    format!(
+                        "[{}; {}]",
+                        normalise_rust_type(elem),
+                        array_length(len, &api.constants)
+                    )
+                }
+                None => normalise_rust_type(t),
+            };
+            fields.push((n, t));
+        }
+        api.structs.insert(name, fields);
+    }
     api
+}
+
+/// Cuts every `pub struct T { pub a: .., }` with named fields (not the
+/// opaque `_private` ones) out of `text`: (rest, [(T, field text)]).
+fn extract_rust_structs(text: &str) -> (String, Vec<(String, String)>) {
+    let mut rest = String::new();
+    let mut found = Vec::new();
+    let mut s = text;
+    while let Some(start) = s.find("pub struct ") {
+        let (before, from) = s.split_at(start);
+        rest.push_str(before);
+        // A struct with named fields: its '{' comes before any ';' (a tuple
+        // or unit struct) and its body has no `_private` (an opaque handle).
+        let fields = match (from.find('{'), from.find('}')) {
+            (Some(o), Some(c)) => {
+                let braced = match from.find(';') {
+                    Some(semi) => o < semi,
+                    None => true,
+                };
+                let opaque = from[o..c].contains("_private");
+                if braced && !opaque {
+                    Some((o, c))
+                } else {
+                    None
+                }
+            }
+            _ => None,
+        };
+        match fields {
+            Some((o, c)) => {
+                let name = from["pub struct ".len()..o].trim().to_string();
+                found.push((name, from[o + 1..c].to_string()));
+                s = &from[c + 1..];
+            }
+            None => {
+                rest.push_str(&from[.."pub struct ".len()]);
+                s = &from["pub struct ".len()..];
+            }
+        }
+    }
+    rest.push_str(s);
+    (rest, found)
 }
