@@ -755,6 +755,14 @@ void Simulation::run() {
       stop_reason_ = "interrupted";
       break;
     }
+    if (!(row.shape.l_min > 0.0)) {
+      error = "the mesh has an edge of length 0 at step " + std::to_string(row.step) +
+              ", t = " + number(t) + " (largest curvature " + number(row.shape.max_curvature) +
+              "): it degenerated; no step can follow";
+      error_code = kExitFailure;
+      stop_reason_ = "error";
+      break;
+    }
     // The library's automatic step (dt = 0) is dt-factor * l_min; the last
     // step is shortened to land on t_end (or t_max).
     double dt = o_.dt > 0 ? o_.dt : o_.dt_factor * row.shape.l_min;
