@@ -6,7 +6,10 @@
 //                                          nodes: refinement (4x) and coarsening (4x)
 //                                          of sphere, ellipsoid 1:1:4 and star
 //   bench_remesh case SHAPE refine|coarsen NODES   one case of the scaling table
-// Prints one line per run: nodes, target, quality, timing.
+//                                          (SHAPE also: bumpy, r = 1 + 0.3 sin 5t cos 4p)
+// Prints one line per run: nodes, target, quality, timing. Environment:
+// BENCH_TRACE=1 prints every pass, BENCH_PASSES caps the passes,
+// BENCH_BULK_RELAX sets RestructureTuning::bulk_relax_iterations.
 #include <omp.h>
 
 #include <cmath>
@@ -36,6 +39,14 @@ SurfaceMesh star(int level) {
 SurfaceMesh shape(const std::string& s, int level) {
   if (s == "ellipsoid") return make_ellipsoid(level, Vec3(1, 1, 4), Vec3::Zero());
   if (s == "star") return star(level);
+  if (s == "bumpy")  // r = 1 + 0.3 sin(5 theta) cos(4 phi), as bench_remesh_cgal
+    return make_star(level, Vec3::Zero(), [](const double* d, std::size_t n, double* r) {
+      for (std::size_t i = 0; i < n; ++i) {
+        const double theta = std::acos(std::max(-1.0, std::min(1.0, d[3 * i + 2])));
+        const double phi = std::atan2(d[3 * i + 1], d[3 * i]);
+        r[i] = 1.0 + 0.3 * std::sin(5 * theta) * std::cos(4 * phi);
+      }
+    });
   return make_sphere(level, 1.0, Vec3::Zero());
 }
 
@@ -57,6 +68,7 @@ void run(const char* name, SurfaceMesh m, double alpha, double c2 = 0) {
   if (!std::getenv("BENCH_KEEP_THREADS")) p.set(ASM_PARAM_MAX_THREADS, 0, ASM_PARAM_TYPE_INT);
   RestructureReport r;
   RestructureTuning tuning;
+  if (const char* b = std::getenv("BENCH_BULK_RELAX")) tuning.bulk_relax_iterations = std::atoi(b);
   if (std::getenv("BENCH_TRACE"))
     tuning.on_pass = [](const PassTrace& t) {
       std::printf(

@@ -151,6 +151,11 @@ std::vector<unsigned char> encode(const MeshData& mesh,
     if (f.name.size() > 255)
       fail(ASM_E_INVALID_ARGUMENT, context, ": field name ", quoted(f.name),
            " is longer than 255 bytes");
+    // The decoder takes an attribute of this name for the vertex order: a
+    // field so named would come back as a permutation, or not at all.
+    if (f.name == kVertexIndex)
+      fail(ASM_E_UNSUPPORTED, context, ": field '", kVertexIndex,
+           "' has the name asmesh's Draco files reserve for the vertex order");
     auto a = new_attribute(draco::GeometryAttribute::GENERIC, f.components,
                            real, nv);
     fill_values(*a, f.values, exact, context, "field ", "'" + f.name + "'",
@@ -357,8 +362,14 @@ MeshData decode(const void* data, std::size_t size, const ReadLimits& limits,
   for (int id = 0; id < dm->num_attributes(); ++id) {
     std::string name;
     if (dm->attribute(id)->attribute_type() == draco::GeometryAttribute::GENERIC &&
-        attribute_name(id, name) && name == kVertexIndex)
+        attribute_name(id, name) && name == kVertexIndex) {
+      // (Else one would be the order and the other a field of that name,
+      // which no encoder writes: found by fuzzing.)
+      if (index_id >= 0)
+        fail(ASM_E_FORMAT, where, ": attributes ", index_id, " and ", id, " are both named '",
+             kVertexIndex, "'");
       index_id = id;
+    }
   }
   auto check_index = [&](const draco::PointAttribute& a, draco::PointIndex p,
                          const char* what) {

@@ -149,7 +149,15 @@ RestructureReport restructure(SurfaceMesh& mesh, const Params& params,
   TopologyOptions topo = tuning.topology;
   topo.local.step = step;
   topo.local.epsilon = eps;
-  topo.max_vertices = static_cast<index_t>(std::min<std::int64_t>(max_vertices, 2000000000));
+  // Additions stop at MAX_VERTICES and at a runaway bound: N ~ integral of
+  // rho0 (Sec. 2.1), so twice that (plus a margin for tiny meshes) means the
+  // passes are not converging (measured: the bumpy sphere, whose
+  // poles are conical points, grew from 2562 to 64 000 nodes for a target
+  // of 10 000; docs/remesher.md). The call then ends ASM_E_NOT_CONVERGED.
+  const double runaway = 2.0 * rep.target_nodes + 1000.0;
+  topo.max_vertices = static_cast<index_t>(
+      std::min<double>(std::min<std::int64_t>(max_vertices, 2000000000),
+                       std::max<double>(runaway, static_cast<double>(work.vertex_count()))));
   ReconnectOptions rec = tuning.reconnect;
   OperationScratch scratch;
 

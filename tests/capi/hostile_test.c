@@ -578,6 +578,7 @@ static void test_near_degenerate_triangles(void** state) {
     const asm_status st = bent_sphere(&m, 1e-16, needle, &a);
     if (st != ASM_E_INVALID_MESH)
       fail_msg("expected ASM_E_INVALID_MESH, got %s", asm_status_string(st));
+    show_message(__LINE__);
     assert_non_null(strstr(asm_last_error(), "degenerate"));
     assert_non_null(strstr(asm_last_error(), "triangle "));
     assert_null(m);
@@ -699,9 +700,13 @@ static void test_self_intersecting_surface(void** state) {
     assert_true(strlen(asm_last_error()) > 0);
     expect_same(&before, m);
   } else if (st == ASM_OK || st == ASM_E_NOT_CONVERGED) {
-    size_t nv = 0;
-    TU_OK(asm_mesh_vertex_count(&nv, m));
-    assert_int_equal(r.nodes_out, (int64_t)nv);
+    /* Restructured: a valid mesh by the library's own input rules. */
+    snapshot after = take(m);
+    asm_mesh* again = NULL;
+    assert_int_equal(r.nodes_out, (int64_t)after.nv);
+    TU_OK(asm_mesh_create(&again, after.xyz, after.nv, after.tri, after.nt));
+    asm_mesh_destroy(again);
+    drop(&after);
   } else {
     fail_msg("restructuring a self-intersecting surface: %s: %s", asm_status_string(st),
              asm_last_error());

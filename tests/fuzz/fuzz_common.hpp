@@ -139,6 +139,12 @@ inline void check_valid_mesh(const asm_mesh* m) {
     check_message(st);
     return;
   }
+  if (st == ASM_E_UNSUPPORTED && std::strstr(asm_last_error(), "field 'asm_vertex_index'")) {
+    // A field of the name Draco files reserve for the vertex order (from a
+    // PLY property): refused, documented in docs/io.md.
+    check_message(st);
+    return;
+  }
   if (st != ASM_OK) fuzz_fail("exact Draco encoding of a valid mesh failed", st);
   asm_mesh* back = nullptr;
   st = asm_mesh_decode(&back, buf, size, nullptr);

@@ -42,6 +42,17 @@ const Case kCases[] = {
      ":7: asmesh meta comment: the value of 'tim\\xff\\xff"},
     {"fuzz_read_ply", "zero_byte_in_metadata_value.ply", ASM_E_FORMAT,
      ":4: asmesh meta comment: the value of 'e' contains a zero byte"},
+    // Two GENERIC attributes named asm_vertex_index: the last was taken for
+    // the vertex order, the other became a field of that name, which exact
+    // Draco then wrote as a second vertex order (decoding failed, or with a
+    // permutation's values would silently reorder the vertices).
+    {"fuzz_read_draco", "two_vertex_index_attributes.drc", ASM_E_FORMAT,
+     "attributes 1 and 3 are both named 'asm_vertex_index'"},
+    // The same through asm_mesh_decode, the field of that name with 3
+    // components (the re-encoded mesh failed: "asm_vertex_index has 3
+    // components").
+    {"fuzz_decode", "vertex_index_name_twice_3_components.drc", ASM_E_FORMAT,
+     "attributes 2 and 3 are both named 'asm_vertex_index'"},
 };
 
 int32_t format_of(const std::string& dir) {

@@ -127,6 +127,30 @@ TEST(IoHostileNames, ControlCharactersInPlyNamesAreEscaped) {
   EXPECT_LE(r.message.size(), 400u) << r.message;
 }
 
+TEST(IoHostileNames, AFieldNamedAsmVertexIndexIsNotWrittenAsDraco) {
+  // A PLY property of the name asmesh's Draco files use for the vertex
+  // order, holding a permutation: written as Draco it would come back as a
+  // reordered mesh. It is refused instead (other formats keep it).
+  std::string ply = tet_ply("", "property int asm_vertex_index\n");
+  const Read r = read_ply("vertex_index.ply", ply);
+  ASSERT_EQ(r.status, ASM_OK) << r.message;
+  const std::string drc = std::string(ASMESH_TEST_TMP) + "/hostile_names_vertex_index.drc";
+  std::remove(drc.c_str());
+  EXPECT_EQ(asm_mesh_write(r.mesh, drc.c_str(), ASM_FORMAT_DRACO, nullptr), ASM_E_UNSUPPORTED);
+  EXPECT_NE(std::string(asm_last_error()).find("field 'asm_vertex_index' has the name"),
+            std::string::npos)
+      << asm_last_error();
+  EXPECT_EQ(std::fopen(drc.c_str(), "rb"), nullptr);  // no file left behind
+  void* buf = nullptr;
+  size_t size = 0;
+  EXPECT_EQ(asm_mesh_encode(&buf, &size, r.mesh, nullptr), ASM_E_UNSUPPORTED);
+  EXPECT_EQ(buf, nullptr);
+  EXPECT_EQ(asm_mesh_write(r.mesh, (std::string(ASMESH_TEST_TMP) + "/hostile_names_vi.ply").c_str(),
+                           ASM_FORMAT_PLY, nullptr),
+            ASM_OK);
+  asm_mesh_destroy(r.mesh);
+}
+
 // The tetrahedron as another Draco encoder would write it, with geometry
 // metadata entries and a GENERIC attribute of the given name.
 std::vector<unsigned char> foreign_draco(
