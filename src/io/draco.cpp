@@ -56,9 +56,9 @@ std::string status_text(const draco::Status& s) {
 }
 
 // A new attribute with one value per point (identity mapping).
-std::unique_ptr<draco::PointAttribute> new_attribute(
-    draco::GeometryAttribute::Type type, int components, draco::DataType dt,
-    std::size_t n) {
+std::unique_ptr<draco::PointAttribute> new_attribute(draco::GeometryAttribute::Type type,
+                                                     int components, draco::DataType dt,
+                                                     std::size_t n) {
   auto a = std::make_unique<draco::PointAttribute>();
   a->Init(type, static_cast<std::int8_t>(components), dt, false, n);
   a->SetIdentityMapping();
@@ -66,9 +66,9 @@ std::unique_ptr<draco::PointAttribute> new_attribute(
 }
 
 // Fills a float64 (exact) or float32 (compressed) attribute from doubles.
-void fill_values(draco::PointAttribute& a, const std::vector<double>& values,
-                 bool exact, const std::string& context, const char* what,
-                 const std::string& name, int components) {
+void fill_values(draco::PointAttribute& a, const std::vector<double>& values, bool exact,
+                 const std::string& context, const char* what, const std::string& name,
+                 int components) {
   if (values.empty()) return;
   if (exact) {
     a.buffer()->Write(0, values.data(), values.size() * sizeof(double));
@@ -91,22 +91,23 @@ void fill_values(draco::PointAttribute& a, const std::vector<double>& values,
 // and no asmesh value contains a zero byte: "" is stored as "\0".
 const std::string kEmptyValue(1, '\0');
 
-std::vector<unsigned char> encode(const MeshData& mesh,
-                                  const DracoOptions& options,
+std::vector<unsigned char> encode(const MeshData& mesh, const DracoOptions& options,
                                   const std::string& context) {
   check_mesh_data(mesh, context);
   const bool exact = options.bits == 0;
   if (!exact && (options.bits < 8 || options.bits > 30))
-    fail(ASM_E_INVALID_ARGUMENT, context, ": Draco bits must be 0 (exact) or "
-         "8..30, got ", options.bits);
+    fail(ASM_E_INVALID_ARGUMENT, context,
+         ": Draco bits must be 0 (exact) or "
+         "8..30, got ",
+         options.bits);
   if (options.bits > kMaxBits)
     fail(ASM_E_UNSUPPORTED, context, ": Draco bits ", options.bits,
          " are not supported: Draco 1.5 quantizes in float32 (24 significant "
          "bits) and its entropy coder allocates tables of 2^bits entries; use "
-         "8..", kMaxBits, ", or 0 for exact");
+         "8..",
+         kMaxBits, ", or 0 for exact");
   if (options.speed < 0 || options.speed > 10)
-    fail(ASM_E_INVALID_ARGUMENT, context, ": Draco speed must be 0..10, got ",
-         options.speed);
+    fail(ASM_E_INVALID_ARGUMENT, context, ": Draco speed must be 0..10, got ", options.speed);
   const std::size_t nv = mesh.vertex_count();
   const std::size_t nt = mesh.triangle_count();
   if (nt == 0) fail(ASM_E_INVALID_ARGUMENT, context, ": the mesh has no triangles");
@@ -126,8 +127,7 @@ std::vector<unsigned char> encode(const MeshData& mesh,
       fail(ASM_E_INVALID_ARGUMENT, context, ": metadata key ", quoted(key),
            " must have 1..255 bytes for Draco");
     if (value.find('\0') != std::string::npos)
-      fail(ASM_E_INVALID_ARGUMENT, context, ": metadata value of '", key,
-           "' contains a zero byte");
+      fail(ASM_E_INVALID_ARGUMENT, context, ": metadata value of '", key, "' contains a zero byte");
   }
 
   draco::Mesh dm;
@@ -156,10 +156,8 @@ std::vector<unsigned char> encode(const MeshData& mesh,
     if (f.name == kVertexIndex)
       fail(ASM_E_UNSUPPORTED, context, ": field '", kVertexIndex,
            "' has the name asmesh's Draco files reserve for the vertex order");
-    auto a = new_attribute(draco::GeometryAttribute::GENERIC, f.components,
-                           real, nv);
-    fill_values(*a, f.values, exact, context, "field ", "'" + f.name + "'",
-                f.components);
+    auto a = new_attribute(draco::GeometryAttribute::GENERIC, f.components, real, nv);
+    fill_values(*a, f.values, exact, context, "field ", "'" + f.name + "'", f.components);
     const int id = dm.AddAttribute(std::move(a));
     auto md = std::make_unique<draco::AttributeMetadata>();
     md->AddEntryString(kNameEntry, f.name);
@@ -169,8 +167,7 @@ std::vector<unsigned char> encode(const MeshData& mesh,
     field_ids.push_back(id);
   }
   if (!exact) {
-    auto a = new_attribute(draco::GeometryAttribute::GENERIC, 1,
-                           draco::DT_UINT32, nv);
+    auto a = new_attribute(draco::GeometryAttribute::GENERIC, 1, draco::DT_UINT32, nv);
     std::vector<std::uint32_t> index(nv);
     for (std::size_t v = 0; v < nv; ++v) index[v] = static_cast<std::uint32_t>(v);
     if (nv) a->buffer()->Write(0, index.data(), nv * sizeof(std::uint32_t));
@@ -194,14 +191,12 @@ std::vector<unsigned char> encode(const MeshData& mesh,
   } else {
     encoder.SetEncodingMethod(draco::MESH_EDGEBREAKER_ENCODING);
     encoder.SetAttributeQuantization(pos_id, options.bits);
-    for (const int id : field_ids)
-      encoder.SetAttributeQuantization(id, options.bits);
+    for (const int id : field_ids) encoder.SetAttributeQuantization(id, options.bits);
   }
   draco::EncoderBuffer buffer;
   const draco::Status status = encoder.EncodeToBuffer(&buffer);
   if (!status.ok())
-    fail(ASM_E_INVALID_MESH, context, ": Draco could not encode the mesh: ",
-         status_text(status));
+    fail(ASM_E_INVALID_MESH, context, ": Draco could not encode the mesh: ", status_text(status));
   const auto* bytes = reinterpret_cast<const unsigned char*>(buffer.data());
   return std::vector<unsigned char>(bytes, bytes + buffer.size());
 }
@@ -210,8 +205,7 @@ std::vector<unsigned char> encode(const MeshData& mesh,
 
 // All values of an attribute as doubles, value-major (values[i * k + c]),
 // dequantizing in double precision when the decoder left them quantized.
-std::vector<double> attribute_doubles(const draco::PointAttribute& a,
-                                      const std::string& where,
+std::vector<double> attribute_doubles(const draco::PointAttribute& a, const std::string& where,
                                       const std::string& what) {
   const std::size_t k = static_cast<std::size_t>(a.num_components());
   const std::size_t n = a.size();
@@ -224,21 +218,20 @@ std::vector<double> attribute_doubles(const draco::PointAttribute& a,
     draco::AttributeQuantizationTransform q;
     if (transform->transform_type() != draco::ATTRIBUTE_QUANTIZATION_TRANSFORM ||
         !q.InitFromAttribute(a) || a.data_type() != draco::DT_INT32)
-      fail(ASM_E_FORMAT, where, ": ", what, " uses an unsupported Draco "
+      fail(ASM_E_FORMAT, where, ": ", what,
+           " uses an unsupported Draco "
            "attribute transform");
     const int bits = q.quantization_bits();
     if (bits < 1 || bits > 30)
-      fail(ASM_E_FORMAT, where, ": ", what, " has ", bits,
-           " quantization bits");
-    const double step = static_cast<double>(q.range()) /
-                        static_cast<double>((std::uint32_t{1} << bits) - 1);
+      fail(ASM_E_FORMAT, where, ": ", what, " has ", bits, " quantization bits");
+    const double step =
+        static_cast<double>(q.range()) / static_cast<double>((std::uint32_t{1} << bits) - 1);
     for (std::size_t i = 0; i < n; ++i) {
       for (std::size_t c = 0; c < k; ++c) {
         std::int32_t v;
         std::memcpy(&v, base + i * stride + c * 4, 4);
         out[i * k + c] =
-            static_cast<double>(q.min_value(static_cast<int>(c))) +
-            static_cast<double>(v) * step;
+            static_cast<double>(q.min_value(static_cast<int>(c))) + static_cast<double>(v) * step;
       }
     }
     return out;
@@ -254,15 +247,33 @@ std::vector<double> attribute_doubles(const draco::PointAttribute& a,
     }
   };
   switch (a.data_type()) {
-    case draco::DT_INT8: convert(std::int8_t{}); break;
-    case draco::DT_UINT8: convert(std::uint8_t{}); break;
-    case draco::DT_INT16: convert(std::int16_t{}); break;
-    case draco::DT_UINT16: convert(std::uint16_t{}); break;
-    case draco::DT_INT32: convert(std::int32_t{}); break;
-    case draco::DT_UINT32: convert(std::uint32_t{}); break;
-    case draco::DT_INT64: convert(std::int64_t{}); break;
-    case draco::DT_UINT64: convert(std::uint64_t{}); break;
-    case draco::DT_FLOAT32: convert(float{}); break;
+    case draco::DT_INT8:
+      convert(std::int8_t{});
+      break;
+    case draco::DT_UINT8:
+      convert(std::uint8_t{});
+      break;
+    case draco::DT_INT16:
+      convert(std::int16_t{});
+      break;
+    case draco::DT_UINT16:
+      convert(std::uint16_t{});
+      break;
+    case draco::DT_INT32:
+      convert(std::int32_t{});
+      break;
+    case draco::DT_UINT32:
+      convert(std::uint32_t{});
+      break;
+    case draco::DT_INT64:
+      convert(std::int64_t{});
+      break;
+    case draco::DT_UINT64:
+      convert(std::uint64_t{});
+      break;
+    case draco::DT_FLOAT32:
+      convert(float{});
+      break;
     case draco::DT_FLOAT64:
       if (stride == k * sizeof(double)) {
         std::memcpy(out.data(), base, n * k * sizeof(double));
@@ -308,8 +319,7 @@ void canonical_order(std::vector<std::int32_t>& tri, std::size_t nv) {
     }
   }
   for (std::size_t f = 0; f < nt; ++f)
-    std::copy(sorted[f].begin(), sorted[f].end(),
-              tri.begin() + static_cast<std::ptrdiff_t>(3 * f));
+    std::copy(sorted[f].begin(), sorted[f].end(), tri.begin() + static_cast<std::ptrdiff_t>(3 * f));
 }
 
 MeshData decode(const void* data, std::size_t size, const ReadLimits& limits,
@@ -318,14 +328,13 @@ MeshData decode(const void* data, std::size_t size, const ReadLimits& limits,
   draco::DecoderBuffer buffer;
   buffer.Init(static_cast<const char*>(data), size);
   auto type = draco::Decoder::GetEncodedGeometryType(&buffer);
-  if (!type.ok())
-    fail(ASM_E_FORMAT, where, ": not Draco data: ", status_text(type.status()));
+  if (!type.ok()) fail(ASM_E_FORMAT, where, ": not Draco data: ", status_text(type.status()));
   if (type.value() == draco::POINT_CLOUD)
-    fail(ASM_E_FORMAT, where, ": the Draco data is a point cloud (no faces); "
+    fail(ASM_E_FORMAT, where,
+         ": the Draco data is a point cloud (no faces); "
          "a triangle mesh is needed");
   if (type.value() != draco::TRIANGULAR_MESH)
-    fail(ASM_E_FORMAT, where, ": unknown Draco geometry type ",
-         static_cast<int>(type.value()));
+    fail(ASM_E_FORMAT, where, ": unknown Draco geometry type ", static_cast<int>(type.value()));
   buffer.Init(static_cast<const char*>(data), size);
   draco::Decoder decoder;
   // Quantized values come out as integers with their parameters, and are
@@ -334,19 +343,20 @@ MeshData decode(const void* data, std::size_t size, const ReadLimits& limits,
   decoder.SetSkipAttributeTransform(draco::GeometryAttribute::GENERIC);
   auto decoded = decoder.DecodeMeshFromBuffer(&buffer);
   if (!decoded.ok())
-    fail(ASM_E_FORMAT, where, ": invalid Draco data: ",
-         status_text(decoded.status()));
+    fail(ASM_E_FORMAT, where, ": invalid Draco data: ", status_text(decoded.status()));
   const std::unique_ptr<draco::Mesh> dm = std::move(decoded).value();
   const std::size_t np = dm->num_points();
   const std::size_t nf = dm->num_faces();
   if (nf == 0)
-    fail(ASM_E_FORMAT, where, ": the Draco mesh has no faces (a point cloud); "
+    fail(ASM_E_FORMAT, where,
+         ": the Draco mesh has no faces (a point cloud); "
          "a triangle mesh is needed");
   if (nf > limits.max_triangles)
-    fail(ASM_E_LIMIT, where, ": ", nf, " triangles, more than the triangle "
-         "limit of ", limits.max_triangles);
-  const draco::PointAttribute* pos =
-      dm->GetNamedAttribute(draco::GeometryAttribute::POSITION);
+    fail(ASM_E_LIMIT, where, ": ", nf,
+         " triangles, more than the triangle "
+         "limit of ",
+         limits.max_triangles);
+  const draco::PointAttribute* pos = dm->GetNamedAttribute(draco::GeometryAttribute::POSITION);
   if (!pos) fail(ASM_E_FORMAT, where, ": the Draco mesh has no POSITION attribute");
   if (pos->num_components() != 3)
     fail(ASM_E_FORMAT, where, ": the POSITION attribute has ",
@@ -354,8 +364,7 @@ MeshData decode(const void* data, std::size_t size, const ReadLimits& limits,
 
   const draco::GeometryMetadata* gm = dm->GetMetadata();
   auto attribute_name = [&](int id, std::string& name) {
-    const draco::AttributeMetadata* md =
-        gm ? dm->GetAttributeMetadataByAttributeId(id) : nullptr;
+    const draco::AttributeMetadata* md = gm ? dm->GetAttributeMetadataByAttributeId(id) : nullptr;
     return md && md->GetEntryString(kNameEntry, &name);
   };
   int index_id = -1;
@@ -371,12 +380,11 @@ MeshData decode(const void* data, std::size_t size, const ReadLimits& limits,
       index_id = id;
     }
   }
-  auto check_index = [&](const draco::PointAttribute& a, draco::PointIndex p,
-                         const char* what) {
+  auto check_index = [&](const draco::PointAttribute& a, draco::PointIndex p, const char* what) {
     const draco::AttributeValueIndex i = a.mapped_index(p);
     if (i.value() >= a.size())
-      fail(ASM_E_FORMAT, where, ": point ", p.value(), " maps to ", what,
-           " value ", i.value(), " of ", a.size());
+      fail(ASM_E_FORMAT, where, ": point ", p.value(), " maps to ", what, " value ", i.value(),
+           " of ", a.size());
     return static_cast<std::size_t>(i.value());
   };
 
@@ -387,13 +395,12 @@ MeshData decode(const void* data, std::size_t size, const ReadLimits& limits,
   if (index_id >= 0) {
     const draco::PointAttribute& ia = *dm->attribute(index_id);
     if (ia.num_components() != 1)
-      fail(ASM_E_FORMAT, where, ": ", kVertexIndex, " has ",
-           static_cast<int>(ia.num_components()), " components");
+      fail(ASM_E_FORMAT, where, ": ", kVertexIndex, " has ", static_cast<int>(ia.num_components()),
+           " components");
     const std::vector<double> idx = attribute_doubles(ia, where, kVertexIndex);
     for (std::size_t p = 0; p < np; ++p) {
-      const double v = idx[check_index(ia, draco::PointIndex(
-                                               static_cast<std::uint32_t>(p)),
-                                       kVertexIndex)];
+      const double v =
+          idx[check_index(ia, draco::PointIndex(static_cast<std::uint32_t>(p)), kVertexIndex)];
       if (!(v >= 0 && v < static_cast<double>(np)) || v != std::floor(v))
         fail(ASM_E_FORMAT, where, ": point ", p, " has ", kVertexIndex, " ", v,
              ", out of range for ", np, " points");
@@ -402,13 +409,15 @@ MeshData decode(const void* data, std::size_t size, const ReadLimits& limits,
     }
   } else {
     for (std::size_t p = 0; p < np; ++p)
-      vertex_of[p] = static_cast<std::uint32_t>(check_index(
-          *pos, draco::PointIndex(static_cast<std::uint32_t>(p)), "POSITION"));
+      vertex_of[p] = static_cast<std::uint32_t>(
+          check_index(*pos, draco::PointIndex(static_cast<std::uint32_t>(p)), "POSITION"));
     nv = pos->size();
   }
   if (nv > limits.max_vertices)
-    fail(ASM_E_LIMIT, where, ": ", nv, " vertices, more than the vertex limit "
-         "of ", limits.max_vertices);
+    fail(ASM_E_LIMIT, where, ": ", nv,
+         " vertices, more than the vertex limit "
+         "of ",
+         limits.max_vertices);
 
   // Spreads an attribute's values onto the vertices.
   std::vector<char> seen;
@@ -418,8 +427,8 @@ MeshData decode(const void* data, std::size_t size, const ReadLimits& limits,
     const std::vector<double> values = attribute_doubles(a, where, what);
     out.assign(nv * k, 0.0);
     for (std::size_t p = 0; p < np; ++p) {
-      const std::size_t i = check_index(
-          a, draco::PointIndex(static_cast<std::uint32_t>(p)), what.c_str());
+      const std::size_t i =
+          check_index(a, draco::PointIndex(static_cast<std::uint32_t>(p)), what.c_str());
       std::copy_n(values.begin() + static_cast<std::ptrdiff_t>(i * k), k,
                   out.begin() + static_cast<std::ptrdiff_t>(vertex_of[p] * k));
     }
@@ -431,8 +440,7 @@ MeshData decode(const void* data, std::size_t size, const ReadLimits& limits,
     for (std::size_t p = 0; p < np; ++p) seen[vertex_of[p]] = 1;
     for (std::size_t v = 0; v < nv; ++v) {
       if (!seen[v])
-        fail(ASM_E_FORMAT, where, ": ", kVertexIndex, " never names vertex ",
-             v, " of ", nv);
+        fail(ASM_E_FORMAT, where, ": ", kVertexIndex, " never names vertex ", v, " of ", nv);
     }
     gather(*pos, "POSITION", mesh.xyz);
   } else {
@@ -445,10 +453,8 @@ MeshData decode(const void* data, std::size_t size, const ReadLimits& limits,
     for (int c = 0; c < 3; ++c) {
       const std::uint32_t p = face[c].value();
       if (p >= np)
-        fail(ASM_E_FORMAT, where, ": face ", f, " uses point ", p,
-             ", but there are only ", np);
-      mesh.tri[3 * f + static_cast<std::size_t>(c)] =
-          static_cast<std::int32_t>(vertex_of[p]);
+        fail(ASM_E_FORMAT, where, ": face ", f, " uses point ", p, ", but there are only ", np);
+      mesh.tri[3 * f + static_cast<std::size_t>(c)] = static_cast<std::int32_t>(vertex_of[p]);
     }
   }
   if (index_id >= 0) canonical_order(mesh.tri, nv);
@@ -458,8 +464,7 @@ MeshData decode(const void* data, std::size_t size, const ReadLimits& limits,
     if (id == index_id || a.attribute_type() != draco::GeometryAttribute::GENERIC)
       continue;  // NORMAL, COLOR, TEX_COORD, ... are not fields
     FieldData field;
-    if (!attribute_name(id, field.name))
-      field.name = "generic_" + std::to_string(a.unique_id());
+    if (!attribute_name(id, field.name)) field.name = "generic_" + std::to_string(a.unique_id());
     const std::string what = "attribute " + quoted(field.name);
     field.components = a.num_components();
     if (field.components < 1 || field.components > 16)
@@ -467,14 +472,11 @@ MeshData decode(const void* data, std::size_t size, const ReadLimits& limits,
            " components (a field has 1..16)");
     const draco::AttributeMetadata* md = dm->GetAttributeMetadataByAttributeId(id);
     std::int32_t value = 0;
-    if (md && md->GetEntryInt(kFlagsEntry, &value))
-      field.flags = static_cast<std::uint32_t>(value);
-    if (md && md->GetEntryInt(kComponentsEntry, &value) &&
-        value != field.components)
+    if (md && md->GetEntryInt(kFlagsEntry, &value)) field.flags = static_cast<std::uint32_t>(value);
+    if (md && md->GetEntryInt(kComponentsEntry, &value) && value != field.components)
       fail(ASM_E_FORMAT, where, ": ", what, " has ", field.components,
            " components, but its metadata says ", value);
-    if (index_id < 0 && pos->is_mapping_identity() &&
-        a.is_mapping_identity() && a.size() == nv) {
+    if (index_id < 0 && pos->is_mapping_identity() && a.is_mapping_identity() && a.size() == nv) {
       field.values = attribute_doubles(a, where, what);  // point = vertex
     } else {
       gather(a, what, field.values);
@@ -502,13 +504,11 @@ MeshData decode(const void* data, std::size_t size, const ReadLimits& limits,
 
 }  // namespace
 
-std::vector<unsigned char> encode_draco(const MeshData& mesh,
-                                        const DracoOptions& options) {
+std::vector<unsigned char> encode_draco(const MeshData& mesh, const DracoOptions& options) {
   return encode(mesh, options, "cannot encode Draco");
 }
 
-MeshData decode_draco(const void* data, std::size_t size,
-                      const ReadLimits& limits) {
+MeshData decode_draco(const void* data, std::size_t size, const ReadLimits& limits) {
   return decode(data, size, limits, "Draco buffer");
 }
 
@@ -518,10 +518,8 @@ MeshData read_draco(const std::string& path, const ReadLimits& limits) {
   return decode(data.data(), data.size(), limits, path);
 }
 
-void write_draco(const std::string& path, const MeshData& mesh,
-                 const DracoOptions& options) {
-  const std::vector<unsigned char> bytes =
-      encode(mesh, options, cannot_write(path));
+void write_draco(const std::string& path, const MeshData& mesh, const DracoOptions& options) {
+  const std::vector<unsigned char> bytes = encode(mesh, options, cannot_write(path));
   OutputFile out(path);
   out.write(bytes.data(), bytes.size());
   out.close();

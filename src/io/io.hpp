@@ -43,8 +43,7 @@ MeshData read_ply(const std::string& path, const ReadLimits& limits);
 MeshData read_draco(const std::string& path, const ReadLimits& limits);
 
 /// Decodes a Draco buffer (any Draco encoder; point clouds are refused).
-MeshData decode_draco(const void* data, std::size_t size,
-                      const ReadLimits& limits);
+MeshData decode_draco(const void* data, std::size_t size, const ReadLimits& limits);
 
 /// Writes geometry only ("v x y z", "f a b c"; shortest exact decimals).
 void write_obj(const std::string& path, const MeshData& mesh);
@@ -65,11 +64,9 @@ struct DracoOptions {
   int speed = 5;
 };
 
-void write_draco(const std::string& path, const MeshData& mesh,
-                 const DracoOptions& options);
+void write_draco(const std::string& path, const MeshData& mesh, const DracoOptions& options);
 
-std::vector<unsigned char> encode_draco(const MeshData& mesh,
-                                        const DracoOptions& options);
+std::vector<unsigned char> encode_draco(const MeshData& mesh, const DracoOptions& options);
 
 /// VTK XML PolyData with raw appended binary data: points, triangles, every
 /// field as Float64 point data, "surface_id" (Int32) when surface_ids is not
@@ -79,18 +76,16 @@ void write_vtp(const std::string& path, const MeshData& mesh,
 
 /// ParaView collection (.pvd): one DataSet per frame, (time, file relative to
 /// the .pvd's directory).
-void write_pvd(const std::string& path,
-               const std::vector<std::pair<double, std::string>>& frames);
+void write_pvd(const std::string& path, const std::vector<std::pair<double, std::string>>& frames);
 
 /// Reads by format (ASM_FORMAT_AUTO: from the extension). VTP is write-only
 /// (ASM_E_UNSUPPORTED).
-MeshData read_file(const std::string& path, std::int32_t format,
-                   const ReadLimits& limits);
+MeshData read_file(const std::string& path, std::int32_t format, const ReadLimits& limits);
 
 /// Writes by format (ASM_FORMAT_AUTO: from the extension). draco is used for
 /// ASM_FORMAT_DRACO, ply_ascii for PLY, surface_ids (may be null) for VTP.
-void write_file(const std::string& path, const MeshData& mesh,
-                std::int32_t format, const DracoOptions& draco,
-                bool ply_ascii, const std::vector<std::int32_t>* surface_ids);
+void write_file(const std::string& path, const MeshData& mesh, std::int32_t format,
+                const DracoOptions& draco, bool ply_ascii,
+                const std::vector<std::int32_t>* surface_ids);
 
 }  // namespace asmesh::io

@@ -26,23 +26,19 @@ using namespace detail;
 
 // ------------------------------------------------------------------ types ---
 
-enum class PlyType : std::uint8_t {
-  Int8, UInt8, Int16, UInt16, Int32, UInt32, Float32, Float64
-};
+enum class PlyType : std::uint8_t { Int8, UInt8, Int16, UInt16, Int32, UInt32, Float32, Float64 };
 
 bool parse_type(std::string_view name, PlyType& type) {
   static const struct {
     const char* name;
     PlyType type;
   } kTypes[] = {
-      {"char", PlyType::Int8},     {"int8", PlyType::Int8},
-      {"uchar", PlyType::UInt8},   {"uint8", PlyType::UInt8},
-      {"short", PlyType::Int16},   {"int16", PlyType::Int16},
-      {"ushort", PlyType::UInt16}, {"uint16", PlyType::UInt16},
-      {"int", PlyType::Int32},     {"int32", PlyType::Int32},
-      {"uint", PlyType::UInt32},   {"uint32", PlyType::UInt32},
-      {"float", PlyType::Float32}, {"float32", PlyType::Float32},
-      {"double", PlyType::Float64}, {"float64", PlyType::Float64},
+      {"char", PlyType::Int8},       {"int8", PlyType::Int8},       {"uchar", PlyType::UInt8},
+      {"uint8", PlyType::UInt8},     {"short", PlyType::Int16},     {"int16", PlyType::Int16},
+      {"ushort", PlyType::UInt16},   {"uint16", PlyType::UInt16},   {"int", PlyType::Int32},
+      {"int32", PlyType::Int32},     {"uint", PlyType::UInt32},     {"uint32", PlyType::UInt32},
+      {"float", PlyType::Float32},   {"float32", PlyType::Float32}, {"double", PlyType::Float64},
+      {"float64", PlyType::Float64},
   };
   for (const auto& t : kTypes) {
     if (name == t.name) {
@@ -56,13 +52,17 @@ bool parse_type(std::string_view name, PlyType& type) {
 std::size_t type_size(PlyType t) {
   switch (t) {
     case PlyType::Int8:
-    case PlyType::UInt8: return 1;
+    case PlyType::UInt8:
+      return 1;
     case PlyType::Int16:
-    case PlyType::UInt16: return 2;
+    case PlyType::UInt16:
+      return 2;
     case PlyType::Int32:
     case PlyType::UInt32:
-    case PlyType::Float32: return 4;
-    case PlyType::Float64: return 8;
+    case PlyType::Float32:
+      return 4;
+    case PlyType::Float64:
+      return 8;
   }
   return 8;
 }
@@ -104,8 +104,7 @@ struct Header {
   std::size_t body_line = 0;    // line number of the first data line
 };
 
-std::string decode_or_fail(std::string_view token, const std::string& path,
-                           std::size_t line) {
+std::string decode_or_fail(std::string_view token, const std::string& path, std::size_t line) {
   std::string out;
   if (!percent_decode(token, out))
     fail_at_line(path, line, "malformed %-escape in ", quoted(token));
@@ -113,8 +112,8 @@ std::string decode_or_fail(std::string_view token, const std::string& path,
 }
 
 // "comment asmesh field NAME COMPONENTS FLAGS" / "comment asmesh meta KEY [VALUE]".
-void parse_asmesh_comment(std::string_view rest, Header& h,
-                          const std::string& path, std::size_t line) {
+void parse_asmesh_comment(std::string_view rest, Header& h, const std::string& path,
+                          std::size_t line) {
   std::string_view kind;
   std::string_view token;
   if (!next_token(rest, kind)) return;
@@ -124,8 +123,8 @@ void parse_asmesh_comment(std::string_view rest, Header& h,
     if (!next_token(rest, token))
       fail_at_line(path, line, "asmesh field comment has no field name");
     fc.name = decode_or_fail(token, path, line);
-    if (!next_token(rest, token) || !parse_int(token, fc.components) ||
-        fc.components < 1 || fc.components > 16)
+    if (!next_token(rest, token) || !parse_int(token, fc.components) || fc.components < 1 ||
+        fc.components > 16)
       fail_at_line(path, line, "asmesh field comment for ", quoted(fc.name),
                    ": components must be an integer 1..16");
     if (!next_token(rest, token) || !parse_int(token, fc.flags))
@@ -133,14 +132,12 @@ void parse_asmesh_comment(std::string_view rest, Header& h,
                    ": flags must be a non-negative integer");
     h.fields.push_back(std::move(fc));
   } else if (kind == "meta") {
-    if (!next_token(rest, token))
-      fail_at_line(path, line, "asmesh meta comment has no key");
+    if (!next_token(rest, token)) fail_at_line(path, line, "asmesh meta comment has no key");
     std::string key = decode_or_fail(token, path, line);
     // The C API hands keys and values out as C strings: a zero byte (raw
     // or %00) would cut them short.
     if (key.find('\0') != std::string::npos)
-      fail_at_line(path, line, "asmesh meta comment: key ", quoted(key),
-                   " contains a zero byte");
+      fail_at_line(path, line, "asmesh meta comment: key ", quoted(key), " contains a zero byte");
     std::string value;
     if (next_token(rest, token)) value = decode_or_fail(token, path, line);
     if (value.find('\0') != std::string::npos)
@@ -170,8 +167,7 @@ Header parse_header(const std::string& data, const std::string& path) {
     std::string_view keyword;
     if (!next_token(line, keyword)) continue;  // blank line
     if (keyword == "format") {
-      if (!next_token(line, token))
-        fail_at_line(path, ln, "format line names no format");
+      if (!next_token(line, token)) fail_at_line(path, ln, "format line names no format");
       if (token == "ascii") {
         h.encoding = Encoding::Ascii;
       } else if (token == "binary_little_endian") {
@@ -185,41 +181,35 @@ Header parse_header(const std::string& data, const std::string& path) {
       have_format = true;
     } else if (keyword == "comment") {
       std::string_view rest = line;
-      if (next_token(rest, token) && token == "asmesh")
-        parse_asmesh_comment(rest, h, path, ln);
+      if (next_token(rest, token) && token == "asmesh") parse_asmesh_comment(rest, h, path, ln);
     } else if (keyword == "obj_info") {
       // ignored
     } else if (keyword == "element") {
       Element e;
       e.line = ln;
-      if (!next_token(line, token))
-        fail_at_line(path, ln, "element line has no name");
+      if (!next_token(line, token)) fail_at_line(path, ln, "element line has no name");
       e.name = std::string(token);
       if (!next_token(line, token) || !parse_int(token, e.count))
-        fail_at_line(path, ln, "element ", quoted(e.name), ": count ",
-                     quoted(token), " is not a non-negative integer");
+        fail_at_line(path, ln, "element ", quoted(e.name), ": count ", quoted(token),
+                     " is not a non-negative integer");
       h.elements.push_back(std::move(e));
     } else if (keyword == "property") {
-      if (h.elements.empty())
-        fail_at_line(path, ln, "property before any element");
+      if (h.elements.empty()) fail_at_line(path, ln, "property before any element");
       Property p;
       p.line = ln;
-      if (!next_token(line, token))
-        fail_at_line(path, ln, "property line has no type");
+      if (!next_token(line, token)) fail_at_line(path, ln, "property line has no type");
       if (token == "list") {
         p.list = true;
         if (!next_token(line, token) || !parse_type(token, p.count_type))
           fail_at_line(path, ln, "unknown list count type ", quoted(token));
         if (!is_integer(p.count_type))
-          fail_at_line(path, ln, "list count type ", quoted(token),
-                       " is not an integer type");
+          fail_at_line(path, ln, "list count type ", quoted(token), " is not an integer type");
         if (!next_token(line, token) || !parse_type(token, p.type))
           fail_at_line(path, ln, "unknown list item type ", quoted(token));
       } else if (!parse_type(token, p.type)) {
         fail_at_line(path, ln, "unknown property type ", quoted(token));
       }
-      if (!next_token(line, token))
-        fail_at_line(path, ln, "property line has no name");
+      if (!next_token(line, token)) fail_at_line(path, ln, "property line has no name");
       p.name = std::string(token);
       h.elements.back().props.push_back(std::move(p));
     } else if (keyword == "end_header") {
@@ -230,8 +220,7 @@ Header parse_header(const std::string& data, const std::string& path) {
     }
   }
   if (!ended) fail(ASM_E_FORMAT, path, ": header has no 'end_header' line");
-  if (!have_format)
-    fail_at_line(path, lines.line_no(), "header has no 'format' line");
+  if (!have_format) fail_at_line(path, lines.line_no(), "header has no 'format' line");
   h.body_offset = static_cast<std::size_t>(lines.position() - data.data());
   h.body_line = lines.line_no() + 1;
   return h;
@@ -246,8 +235,7 @@ std::string element_noun(const Element& e) {
 // Before anything is allocated: every element's records must fit in what
 // follows the header (binary: the exact minimum record size, lists empty;
 // ascii: at least 2 bytes per value).
-void check_sizes(const Header& h, std::size_t remaining,
-                 const std::string& path) {
+void check_sizes(const Header& h, std::size_t remaining, const std::string& path) {
   std::uint64_t left = remaining;
   if (h.encoding == Encoding::Ascii) ++left;  // the last value needs no separator
   for (const Element& e : h.elements) {
@@ -260,9 +248,8 @@ void check_sizes(const Header& h, std::size_t remaining,
     }
     if (min_bytes == 0 || e.count == 0) continue;
     if (e.count > left / min_bytes)
-      fail_at_line(path, e.line, "header claims ", e.count, " ",
-                   element_noun(e), " (at least ", min_bytes,
-                   " bytes each), but the file holds only ", remaining,
+      fail_at_line(path, e.line, "header claims ", e.count, " ", element_noun(e), " (at least ",
+                   min_bytes, " bytes each), but the file holds only ", remaining,
                    " bytes after the header");
     left -= e.count * min_bytes;
   }
@@ -290,8 +277,7 @@ T load(const unsigned char* p, bool swap) {
   using U = std::conditional_t<
       sizeof(T) == 1, std::uint8_t,
       std::conditional_t<sizeof(T) == 2, std::uint16_t,
-                         std::conditional_t<sizeof(T) == 4, std::uint32_t,
-                                            std::uint64_t>>>;
+                         std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>>>;
   U u;
   std::memcpy(&u, p, sizeof u);
   if (swap) u = byteswap(u);
@@ -304,8 +290,7 @@ constexpr bool kHostBigEndian = __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__;
 
 class BinaryBody {
  public:
-  BinaryBody(const std::string& data, std::size_t offset, bool big_endian,
-             const std::string& path)
+  BinaryBody(const std::string& data, std::size_t offset, bool big_endian, const std::string& path)
       : data_(reinterpret_cast<const unsigned char*>(data.data())),
         size_(data.size()),
         pos_(offset),
@@ -314,30 +299,26 @@ class BinaryBody {
 
   static constexpr bool kBinary = true;
 
-  std::string where() const {
-    return path_ + ": byte offset " + std::to_string(value_pos_);
-  }
+  std::string where() const { return path_ + ": byte offset " + std::to_string(value_pos_); }
   std::size_t remaining() const { return size_ - pos_; }
 
   // Ensures n more bytes, else a truncation error naming the offset.
-  void need(std::uint64_t n, const Element& e, std::uint64_t record,
-            const Property& p) {
+  void need(std::uint64_t n, const Element& e, std::uint64_t record, const Property& p) {
     value_pos_ = pos_;
     if (n > size_ - pos_)
-      fail(ASM_E_FORMAT, path_, ": truncated binary data at byte offset ",
-           pos_, ": ", printable(e.name), " ", record, " property ", quoted(p.name),
-           " needs ", n, " bytes, but the file ends after ", size_ - pos_);
+      fail(ASM_E_FORMAT, path_, ": truncated binary data at byte offset ", pos_, ": ",
+           printable(e.name), " ", record, " property ", quoted(p.name), " needs ", n,
+           " bytes, but the file ends after ", size_ - pos_);
   }
   // A whole element of fixed-size records at once.
-  void need_records(std::uint64_t count, std::uint64_t record_size,
-                    const Element& e) {
+  void need_records(std::uint64_t count, std::uint64_t record_size, const Element& e) {
     value_pos_ = pos_;
     const std::uint64_t have = size_ - pos_;
     if (count > have / record_size) {
       const std::uint64_t whole = have / record_size;
       fail(ASM_E_FORMAT, path_, ": truncated binary data at byte offset ",
-           pos_ + whole * record_size, ": ", printable(e.name), " ", whole, " of ",
-           count, " is incomplete (", record_size, " bytes each)");
+           pos_ + whole * record_size, ": ", printable(e.name), " ", whole, " of ", count,
+           " is incomplete (", record_size, " bytes each)");
     }
   }
 
@@ -348,14 +329,22 @@ class BinaryBody {
     const unsigned char* p = data_ + pos_;
     pos_ += type_size(t);
     switch (t) {
-      case PlyType::Int8: return static_cast<std::int8_t>(*p);
-      case PlyType::UInt8: return *p;
-      case PlyType::Int16: return load<std::int16_t>(p, swap_);
-      case PlyType::UInt16: return load<std::uint16_t>(p, swap_);
-      case PlyType::Int32: return load<std::int32_t>(p, swap_);
-      case PlyType::UInt32: return load<std::uint32_t>(p, swap_);
-      case PlyType::Float32: return load<float>(p, swap_);
-      case PlyType::Float64: return load<double>(p, swap_);
+      case PlyType::Int8:
+        return static_cast<std::int8_t>(*p);
+      case PlyType::UInt8:
+        return *p;
+      case PlyType::Int16:
+        return load<std::int16_t>(p, swap_);
+      case PlyType::UInt16:
+        return load<std::uint16_t>(p, swap_);
+      case PlyType::Int32:
+        return load<std::int32_t>(p, swap_);
+      case PlyType::UInt32:
+        return load<std::uint32_t>(p, swap_);
+      case PlyType::Float32:
+        return load<float>(p, swap_);
+      case PlyType::Float64:
+        return load<double>(p, swap_);
     }
     return 0;
   }
@@ -366,13 +355,20 @@ class BinaryBody {
     const unsigned char* p = data_ + pos_;
     pos_ += type_size(t);
     switch (t) {
-      case PlyType::Int8: return static_cast<std::int8_t>(*p);
-      case PlyType::UInt8: return *p;
-      case PlyType::Int16: return load<std::int16_t>(p, swap_);
-      case PlyType::UInt16: return load<std::uint16_t>(p, swap_);
-      case PlyType::Int32: return load<std::int32_t>(p, swap_);
-      case PlyType::UInt32: return load<std::uint32_t>(p, swap_);
-      default: return 0;
+      case PlyType::Int8:
+        return static_cast<std::int8_t>(*p);
+      case PlyType::UInt8:
+        return *p;
+      case PlyType::Int16:
+        return load<std::int16_t>(p, swap_);
+      case PlyType::UInt16:
+        return load<std::uint16_t>(p, swap_);
+      case PlyType::Int32:
+        return load<std::int32_t>(p, swap_);
+      case PlyType::UInt32:
+        return load<std::uint32_t>(p, swap_);
+      default:
+        return 0;
     }
   }
 
@@ -387,12 +383,8 @@ class BinaryBody {
 
 class AsciiBody {
  public:
-  AsciiBody(const std::string& data, std::size_t offset, std::size_t line,
-            const std::string& path)
-      : p_(data.data() + offset),
-        end_(data.data() + data.size()),
-        line_(line),
-        path_(path) {}
+  AsciiBody(const std::string& data, std::size_t offset, std::size_t line, const std::string& path)
+      : p_(data.data() + offset), end_(data.data() + data.size()), line_(line), path_(path) {}
 
   static constexpr bool kBinary = false;
 
@@ -402,8 +394,7 @@ class AsciiBody {
   void need(std::uint64_t, const Element&, std::uint64_t, const Property&) {}
   void need_records(std::uint64_t, std::uint64_t, const Element&) {}
 
-  double read_double(PlyType t, const Element& e, std::uint64_t record,
-                     const Property& p) {
+  double read_double(PlyType t, const Element& e, std::uint64_t record, const Property& p) {
     const std::string_view tok = token(e, record, p);
     if (is_integer(t)) {
       std::int64_t v = 0;
@@ -419,8 +410,7 @@ class AsciiBody {
     return v;
   }
 
-  std::int64_t read_int(PlyType, const Element& e, std::uint64_t record,
-                        const Property& p) {
+  std::int64_t read_int(PlyType, const Element& e, std::uint64_t record, const Property& p) {
     const std::string_view tok = token(e, record, p);
     std::int64_t v = 0;
     if (!parse_int(tok, v))
@@ -434,8 +424,7 @@ class AsciiBody {
   }
 
  private:
-  std::string_view token(const Element& e, std::uint64_t record,
-                         const Property& p) {
+  std::string_view token(const Element& e, std::uint64_t record, const Property& p) {
     while (p_ < end_) {
       const char c = *p_;
       if (c == '\n') {
@@ -449,8 +438,8 @@ class AsciiBody {
     }
     token_line_ = line_;
     if (p_ == end_)
-      fail(ASM_E_FORMAT, path_, ":", line_, ": file ends in ", printable(e.name), " ",
-           record, " (property ", quoted(p.name), ")");
+      fail(ASM_E_FORMAT, path_, ":", line_, ": file ends in ", printable(e.name), " ", record,
+           " (property ", quoted(p.name), ")");
     const char* start = p_;
     while (p_ < end_ && *p_ != '\n' && !is_space(*p_)) ++p_;
     return std::string_view(start, static_cast<std::size_t>(p_ - start));
@@ -465,8 +454,7 @@ class AsciiBody {
 
 // Reads one scalar as a double / an integer / skips it, for either body.
 template <class Body>
-double scalar_double(Body& body, const Property& p, const Element& e,
-                     std::uint64_t r) {
+double scalar_double(Body& body, const Property& p, const Element& e, std::uint64_t r) {
   if constexpr (Body::kBinary) {
     return body.read_double(p.type);
   } else {
@@ -474,8 +462,8 @@ double scalar_double(Body& body, const Property& p, const Element& e,
   }
 }
 template <class Body>
-std::int64_t scalar_int(Body& body, PlyType t, const Property& p,
-                        const Element& e, std::uint64_t r) {
+std::int64_t scalar_int(Body& body, PlyType t, const Property& p, const Element& e,
+                        std::uint64_t r) {
   if constexpr (Body::kBinary) {
     return body.read_int(t);
   } else {
@@ -483,8 +471,7 @@ std::int64_t scalar_int(Body& body, PlyType t, const Property& p,
   }
 }
 template <class Body>
-void skip_scalar(Body& body, PlyType t, const Property& p, const Element& e,
-                 std::uint64_t r) {
+void skip_scalar(Body& body, PlyType t, const Property& p, const Element& e, std::uint64_t r) {
   if constexpr (Body::kBinary) {
     body.skip(type_size(t));
   } else {
@@ -535,8 +522,7 @@ void read_body(Body& body, const Header& h, const Plan& plan, MeshData& mesh,
               mesh.xyz[3 * r + static_cast<std::size_t>(d.comp)] = v;
             else
               mesh.fields[static_cast<std::size_t>(d.field)]
-                  .values[r * static_cast<std::size_t>(
-                                  mesh.fields[d.field].components) +
+                  .values[r * static_cast<std::size_t>(mesh.fields[d.field].components) +
                           static_cast<std::size_t>(d.comp)] = v;
           }
           continue;
@@ -544,12 +530,11 @@ void read_body(Body& body, const Header& h, const Plan& plan, MeshData& mesh,
         body.need(type_size(p.count_type), e, r, p);
         const std::int64_t n = scalar_int(body, p.count_type, p, e, r);
         if (n < 0)
-          fail(ASM_E_FORMAT, body.where(), ": ", printable(e.name), " ", r,
-               " property ", quoted(p.name), ": negative list count ", n);
+          fail(ASM_E_FORMAT, body.where(), ": ", printable(e.name), " ", r, " property ",
+               quoted(p.name), ": negative list count ", n);
         if (static_cast<std::uint64_t>(n) > body.remaining())
-          fail(ASM_E_FORMAT, body.where(), ": ", printable(e.name), " ", r,
-               " property ", quoted(p.name), ": list count ", n,
-               " exceeds the data left in the file");
+          fail(ASM_E_FORMAT, body.where(), ": ", printable(e.name), " ", r, " property ",
+               quoted(p.name), ": list count ", n, " exceeds the data left in the file");
         body.need(static_cast<std::uint64_t>(n) * type_size(p.type), e, r, p);
         if (!(is_face && i == plan.face_list)) {
           if constexpr (Body::kBinary) {
@@ -566,13 +551,13 @@ void read_body(Body& body, const Header& h, const Plan& plan, MeshData& mesh,
         for (std::int64_t k = 0; k < n; ++k) {
           const std::int64_t index = scalar_int(body, p.type, p, e, r);
           if (index < 0 || static_cast<std::uint64_t>(index) >= nv)
-            fail(ASM_E_FORMAT, body.where(), ": face ", r, ": vertex index ",
-                 index, " is out of range (", nv, " vertices)");
+            fail(ASM_E_FORMAT, body.where(), ": face ", r, ": vertex index ", index,
+                 " is out of range (", nv, " vertices)");
           poly.push_back(static_cast<std::int32_t>(index));
         }
         if (mesh.triangle_count() + poly.size() - 2 > limits.max_triangles)
-          fail(ASM_E_LIMIT, body.where(), ": face ", r, ": more than ",
-               limits.max_triangles, " triangles (the triangle limit)");
+          fail(ASM_E_LIMIT, body.where(), ": face ", r, ": more than ", limits.max_triangles,
+               " triangles (the triangle limit)");
         append_fan(mesh.tri, poly.data(), poly.size());
       }
     }
@@ -584,8 +569,7 @@ void read_body(Body& body, const Header& h, const Plan& plan, MeshData& mesh,
 // then NAME_0..NAME_{k-1} runs (k >= 2), then single properties; ordered by
 // their first property in the file.
 // Values are allocated later, once the counts are checked.
-void plan_fields(const Header& h, Plan& plan, MeshData& mesh,
-                 const std::string& path) {
+void plan_fields(const Header& h, Plan& plan, MeshData& mesh, const std::string& path) {
   const Element& ve = *plan.vertex;
   const std::size_t np = ve.props.size();
   plan.vertex_dest.assign(np, Dest{});
@@ -597,8 +581,7 @@ void plan_fields(const Header& h, Plan& plan, MeshData& mesh,
   for (int c = 0; c < 3; ++c) {
     const auto it = by_name.find(coords[c]);
     if (it == by_name.end())
-      fail_at_line(path, ve.line, "element 'vertex' has no scalar property '",
-                   coords[c], "'");
+      fail_at_line(path, ve.line, "element 'vertex' has no scalar property '", coords[c], "'");
     plan.vertex_dest[it->second] = Dest{Dest::Coord, 0, c};
   }
 
@@ -609,9 +592,7 @@ void plan_fields(const Header& h, Plan& plan, MeshData& mesh,
   };
   std::vector<Pending> pending;
   std::set<std::string> names;
-  auto taken = [&](std::size_t i) {
-    return plan.vertex_dest[i].kind != Dest::Skip;
-  };
+  auto taken = [&](std::size_t i) { return plan.vertex_dest[i].kind != Dest::Skip; };
   auto claim = [&](Pending&& p) {
     for (std::size_t c = 0; c < p.props.size(); ++c)
       plan.vertex_dest[p.props[c]] = Dest{Dest::Field, 0, static_cast<int>(c)};
@@ -625,13 +606,13 @@ void plan_fields(const Header& h, Plan& plan, MeshData& mesh,
     p.field.components = fc.components;
     p.field.flags = fc.flags;
     for (int c = 0; c < fc.components; ++c) {
-      const std::string pname =
-          fc.components == 1 ? fc.name : fc.name + "_" + std::to_string(c);
+      const std::string pname = fc.components == 1 ? fc.name : fc.name + "_" + std::to_string(c);
       const auto it = by_name.find(pname);
       if (it == by_name.end() || taken(it->second))
         fail_at_line(path, fc.line, "field ", quoted(fc.name),
                      " is declared, but element 'vertex' has no free scalar "
-                     "property ", quoted(pname));
+                     "property ",
+                     quoted(pname));
       p.props.push_back(it->second);
     }
     if (names.count(fc.name))
@@ -668,9 +649,7 @@ void plan_fields(const Header& h, Plan& plan, MeshData& mesh,
   }
 
   std::stable_sort(pending.begin(), pending.end(),
-                   [](const Pending& a, const Pending& b) {
-                     return a.first < b.first;
-                   });
+                   [](const Pending& a, const Pending& b) { return a.first < b.first; });
   for (std::size_t f = 0; f < pending.size(); ++f) {
     for (std::size_t c = 0; c < pending[f].props.size(); ++c)
       plan.vertex_dest[pending[f].props[c]].field = static_cast<int>(f);
@@ -695,18 +674,14 @@ MeshData read_ply(const std::string& path, const ReadLimits& limits) {
     for (std::size_t i = 0; i < plan.face->props.size() && !found; ++i) {
       const Property& p = plan.face->props[i];
       if (p.name != name) continue;
-      if (!p.list)
-        fail_at_line(path, p.line, "face property ", quoted(p.name), " is not a list");
+      if (!p.list) fail_at_line(path, p.line, "face property ", quoted(p.name), " is not a list");
       if (!is_integer(p.type))
-        fail_at_line(path, p.line, "face property ", quoted(p.name),
-                     " does not hold integers");
+        fail_at_line(path, p.line, "face property ", quoted(p.name), " does not hold integers");
       plan.face_list = i;
       found = true;
     }
   }
-  if (!found)
-    fail_at_line(path, plan.face->line,
-                 "element 'face' has no 'vertex_indices' list");
+  if (!found) fail_at_line(path, plan.face->line, "element 'face' has no 'vertex_indices' list");
   MeshData mesh;
   plan_fields(h, plan, mesh, path);  // checks x, y, z and the asmesh comments
   const std::uint64_t nv = plan.vertex->count;
@@ -723,16 +698,14 @@ MeshData read_ply(const std::string& path, const ReadLimits& limits) {
 
   mesh.metadata = h.metadata;
   for (FieldData& f : mesh.fields)
-    f.values.assign(static_cast<std::size_t>(nv) *
-                        static_cast<std::size_t>(f.components), 0.0);
+    f.values.assign(static_cast<std::size_t>(nv) * static_cast<std::size_t>(f.components), 0.0);
   mesh.xyz.assign(static_cast<std::size_t>(nv) * 3, 0.0);
   mesh.tri.reserve(static_cast<std::size_t>(nf) * 3);
   if (h.encoding == Encoding::Ascii) {
     AsciiBody body(data, h.body_offset, h.body_line, path);
     read_body(body, h, plan, mesh, limits, path);
   } else {
-    BinaryBody body(data, h.body_offset, h.encoding == Encoding::BinaryBE,
-                    path);
+    BinaryBody body(data, h.body_offset, h.encoding == Encoding::BinaryBE, path);
     read_body(body, h, plan, mesh, limits, path);
   }
   return mesh;
@@ -762,11 +735,10 @@ void write_ply(const std::string& path, const MeshData& mesh, bool ascii) {
   std::set<std::string> used(prop_names.begin(), prop_names.end());
   for (const FieldData& f : mesh.fields) {
     for (int c = 0; c < f.components; ++c) {
-      std::string n =
-          f.components == 1 ? f.name : f.name + "_" + std::to_string(c);
+      std::string n = f.components == 1 ? f.name : f.name + "_" + std::to_string(c);
       if (n.empty() || percent_encode(n) != n)
-        fail(ASM_E_UNSUPPORTED, "cannot write '", path, "': field name ",
-             quoted(f.name), " is not a valid PLY property name");
+        fail(ASM_E_UNSUPPORTED, "cannot write '", path, "': field name ", quoted(f.name),
+             " is not a valid PLY property name");
       if (!used.insert(n).second)
         fail(ASM_E_UNSUPPORTED, "cannot write '", path, "': field '", f.name,
              "' needs the PLY property name '", n, "', which is already used");
@@ -826,8 +798,7 @@ void write_ply(const std::string& path, const MeshData& mesh, bool ascii) {
       }
       b += '\n';
     } else {
-      for (int c = 0; c < 3; ++c)
-        put_le(b, mesh.xyz[3 * v + static_cast<std::size_t>(c)]);
+      for (int c = 0; c < 3; ++c) put_le(b, mesh.xyz[3 * v + static_cast<std::size_t>(c)]);
       for (const FieldData& f : mesh.fields) {
         const std::size_t k = static_cast<std::size_t>(f.components);
         for (std::size_t c = 0; c < k; ++c) put_le(b, f.values[v * k + c]);
@@ -845,8 +816,7 @@ void write_ply(const std::string& path, const MeshData& mesh, bool ascii) {
       b += '\n';
     } else {
       b += '\3';
-      for (int c = 0; c < 3; ++c)
-        put_le(b, mesh.tri[3 * t + static_cast<std::size_t>(c)]);
+      for (int c = 0; c < 3; ++c) put_le(b, mesh.tri[3 * t + static_cast<std::size_t>(c)]);
     }
     out.maybe_flush();
   }

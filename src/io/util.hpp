@@ -4,6 +4,7 @@
 // the messages that name a file and line.
 #pragma once
 
+#include <locale.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -16,7 +17,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <locale.h>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -47,15 +47,12 @@ inline std::string read_file_bytes(const std::string& path) {
   struct stat st {};
   if (fstat(fileno(raw), &st) != 0)
     fail(ASM_E_IO, "cannot read '", path, "': ", std::strerror(errno));
-  if (S_ISDIR(st.st_mode))
-    fail(ASM_E_IO, "cannot read '", path, "': Is a directory");
+  if (S_ISDIR(st.st_mode)) fail(ASM_E_IO, "cannot read '", path, "': Is a directory");
   // Devices and pipes could stream without end (/dev/zero).
-  if (!S_ISREG(st.st_mode))
-    fail(ASM_E_IO, "cannot read '", path, "': not a regular file");
+  if (!S_ISREG(st.st_mode)) fail(ASM_E_IO, "cannot read '", path, "': not a regular file");
   std::string data(static_cast<std::size_t>(st.st_size), '\0');
   data.resize(std::fread(data.data(), 1, data.size(), raw));
-  if (std::ferror(raw))
-    fail(ASM_E_IO, "cannot read '", path, "': ", std::strerror(errno));
+  if (std::ferror(raw)) fail(ASM_E_IO, "cannot read '", path, "': ", std::strerror(errno));
   return data;
 }
 
@@ -73,13 +70,11 @@ class OutputFile {
     if (::stat(path_.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) {
       temp_ = path_;  // a device or pipe: written in place, never replaced
     } else {
-      temp_ = path_ + ".asmesh-" + std::to_string(::getpid()) + "-" +
-              std::to_string(counter++) + ".tmp";
+      temp_ = path_ + ".asmesh-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) +
+              ".tmp";
     }
     file_ = std::fopen(temp_.c_str(), "wb");
-    if (!file_)
-      fail(ASM_E_IO, "cannot open '", path_, "' for writing: ",
-           std::strerror(errno));
+    if (!file_) fail(ASM_E_IO, "cannot open '", path_, "' for writing: ", std::strerror(errno));
     buffer_.reserve(kChunk + 4096);
   }
   OutputFile(const OutputFile&) = delete;
@@ -290,8 +285,7 @@ inline std::string quoted(std::string_view token) { return "'" + printable(token
 
 /// Throws ASM_E_FORMAT "path:line: message".
 template <class... Parts>
-[[noreturn]] void fail_at_line(const std::string& path, std::size_t line,
-                               Parts&&... parts) {
+[[noreturn]] void fail_at_line(const std::string& path, std::size_t line, Parts&&... parts) {
   fail(ASM_E_FORMAT, path, ":", line, ": ", std::forward<Parts>(parts)...);
 }
 
@@ -360,29 +354,25 @@ inline void check_mesh_data(const MeshData& mesh, const std::string& context) {
   for (std::size_t i = 0; i < mesh.tri.size(); ++i) {
     const std::int32_t v = mesh.tri[i];
     if (v < 0 || static_cast<std::size_t>(v) >= nv)
-      fail(ASM_E_INVALID_ARGUMENT, context, ": triangle ", i / 3,
-           " uses vertex ", v, ", but there are only ", nv, " vertices");
+      fail(ASM_E_INVALID_ARGUMENT, context, ": triangle ", i / 3, " uses vertex ", v,
+           ", but there are only ", nv, " vertices");
   }
   for (const FieldData& f : mesh.fields) {
     if (f.components < 1 || f.components > 16)
-      fail(ASM_E_INVALID_ARGUMENT, context, ": field '", f.name, "' has ",
-           f.components, " components (1..16)");
+      fail(ASM_E_INVALID_ARGUMENT, context, ": field '", f.name, "' has ", f.components,
+           " components (1..16)");
     if (f.values.size() != nv * static_cast<std::size_t>(f.components))
-      fail(ASM_E_INVALID_ARGUMENT, context, ": field '", f.name, "' has ",
-           f.values.size(), " values, expected ",
-           nv * static_cast<std::size_t>(f.components));
+      fail(ASM_E_INVALID_ARGUMENT, context, ": field '", f.name, "' has ", f.values.size(),
+           " values, expected ", nv * static_cast<std::size_t>(f.components));
   }
 }
 
 /// "cannot write 'path'", the context of a writer's argument errors.
-inline std::string cannot_write(const std::string& path) {
-  return "cannot write '" + path + "'";
-}
+inline std::string cannot_write(const std::string& path) { return "cannot write '" + path + "'"; }
 
 /// Appends polygon (already resolved 0-based indices) as a triangle fan
 /// (v0 v1 v2), (v0 v2 v3), ...
-inline void append_fan(std::vector<std::int32_t>& tri,
-                       const std::int32_t* poly, std::size_t n) {
+inline void append_fan(std::vector<std::int32_t>& tri, const std::int32_t* poly, std::size_t n) {
   for (std::size_t k = 1; k + 1 < n; ++k) {
     tri.push_back(poly[0]);
     tri.push_back(poly[k]);

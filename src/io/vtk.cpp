@@ -23,15 +23,32 @@ std::string xml_escape(std::string_view text) {
   out.reserve(text.size());
   for (const char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      case '\n': out += "&#10;"; break;
-      case '\r': out += "&#13;"; break;
-      case '\t': out += "&#9;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&apos;";
+        break;
+      case '\n':
+        out += "&#10;";
+        break;
+      case '\r':
+        out += "&#13;";
+        break;
+      case '\t':
+        out += "&#9;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -47,14 +64,13 @@ struct Appended {
   std::vector<std::int64_t> owned_i64;  // for arrays built here
 };
 
-Appended data_array(const char* type, const std::string& name, int components,
-                    const void* data, std::uint64_t bytes) {
+Appended data_array(const char* type, const std::string& name, int components, const void* data,
+                    std::uint64_t bytes) {
   Appended a;
-  a.xml_before_offset = std::string("<DataArray type=\"") + type +
-                        "\" Name=\"" + xml_escape(name) + "\"";
+  a.xml_before_offset =
+      std::string("<DataArray type=\"") + type + "\" Name=\"" + xml_escape(name) + "\"";
   if (components > 1)
-    a.xml_before_offset +=
-        " NumberOfComponents=\"" + std::to_string(components) + "\"";
+    a.xml_before_offset += " NumberOfComponents=\"" + std::to_string(components) + "\"";
   a.xml_before_offset += " format=\"appended\" offset=\"";
   a.xml_after_offset = "\"/>\n";
   a.data = data;
@@ -70,34 +86,30 @@ void write_vtp(const std::string& path, const MeshData& mesh,
   const std::size_t nv = mesh.vertex_count();
   const std::size_t nt = mesh.triangle_count();
   if (surface_ids && surface_ids->size() != nv)
-    fail(ASM_E_INVALID_ARGUMENT, "cannot write '", path, "': ",
-         surface_ids->size(), " surface ids for ", nv, " vertices");
+    fail(ASM_E_INVALID_ARGUMENT, "cannot write '", path, "': ", surface_ids->size(),
+         " surface ids for ", nv, " vertices");
 
   // Points, then Polys, then PointData arrays, in the order of the file.
-  Appended points = data_array("Float64", "Points", 3, mesh.xyz.data(),
-                               mesh.xyz.size() * sizeof(double));
+  Appended points =
+      data_array("Float64", "Points", 3, mesh.xyz.data(), mesh.xyz.size() * sizeof(double));
   Appended connectivity;
   Appended offsets;
   {
     std::vector<std::int64_t> conn(mesh.tri.begin(), mesh.tri.end());
     std::vector<std::int64_t> offs(nt);
-    for (std::size_t t = 0; t < nt; ++t)
-      offs[t] = static_cast<std::int64_t>(3 * (t + 1));
-    connectivity = data_array("Int64", "connectivity", 1, nullptr,
-                              conn.size() * sizeof(std::int64_t));
+    for (std::size_t t = 0; t < nt; ++t) offs[t] = static_cast<std::int64_t>(3 * (t + 1));
+    connectivity =
+        data_array("Int64", "connectivity", 1, nullptr, conn.size() * sizeof(std::int64_t));
     connectivity.owned_i64 = std::move(conn);
-    offsets = data_array("Int64", "offsets", 1, nullptr,
-                         offs.size() * sizeof(std::int64_t));
+    offsets = data_array("Int64", "offsets", 1, nullptr, offs.size() * sizeof(std::int64_t));
     offsets.owned_i64 = std::move(offs);
   }
   std::vector<Appended> point_data;
   for (const FieldData& f : mesh.fields)
-    point_data.push_back(data_array("Float64", f.name, f.components,
-                                    f.values.data(),
+    point_data.push_back(data_array("Float64", f.name, f.components, f.values.data(),
                                     f.values.size() * sizeof(double)));
   if (surface_ids)
-    point_data.push_back(data_array("Int32", "surface_id", 1,
-                                    surface_ids->data(),
+    point_data.push_back(data_array("Int32", "surface_id", 1, surface_ids->data(),
                                     surface_ids->size() * sizeof(std::int32_t)));
 
   std::vector<Appended*> order = {&points, &connectivity, &offsets};
@@ -109,8 +121,7 @@ void write_vtp(const std::string& path, const MeshData& mesh,
     offset += sizeof(std::uint64_t) + order[i]->bytes;
   }
   auto element = [&](std::size_t i) {
-    return order[i]->xml_before_offset + std::to_string(offsets_of[i]) +
-           order[i]->xml_after_offset;
+    return order[i]->xml_before_offset + std::to_string(offsets_of[i]) + order[i]->xml_after_offset;
   };
 
   OutputFile out(path);
@@ -163,8 +174,7 @@ void write_vtp(const std::string& path, const MeshData& mesh,
   out.close();
 }
 
-void write_pvd(const std::string& path,
-               const std::vector<std::pair<double, std::string>>& frames) {
+void write_pvd(const std::string& path, const std::vector<std::pair<double, std::string>>& frames) {
   OutputFile out(path);
   std::string& b = out.buffer();
   b += "<?xml version=\"1.0\"?>\n";

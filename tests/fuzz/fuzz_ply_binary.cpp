@@ -12,7 +12,8 @@ namespace {
 
 constexpr int32_t kMaxVertices = 100000;
 
-const char* const kTypes[8] = {"char", "uchar", "short", "ushort", "int", "uint", "float", "double"};
+const char* const kTypes[8] = {"char", "uchar", "short", "ushort",
+                               "int",  "uint",  "float", "double"};
 const char* const kIntTypes[6] = {"char", "uchar", "short", "ushort", "int", "uint"};
 // Extra vertex property names: NAME_k runs that group into fields, a name
 // that clashes with a run, a duplicate of a coordinate.
@@ -60,8 +61,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
           kIntTypes[(b7 >> 2) % 6] + ((b7 >> 5) & 1 ? " vertex_index\n" : " vertex_indices\n");
   if (face_extra == 1) face += "property uchar red\n";
   if (face_extra == 3) face += "property list int double weights\n";
-  const std::string other = "element edge " + std::to_string(b5 >> 5) +
-                            "\nproperty int vertex1\nproperty int vertex2\n";
+  const std::string other =
+      "element edge " + std::to_string(b5 >> 5) + "\nproperty int vertex1\nproperty int vertex2\n";
   if (other_element && (b7 & 0x80)) h += other;
   h += faces_first ? face + vertex : vertex + face;
   if (other_element && !(b7 & 0x80)) h += other;

@@ -177,10 +177,18 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   asm_params* params = params_from(in);
   asm_mesh* m = nullptr;
   switch (mode) {
-    case 0: m = from_raw(in); break;
-    case 1: m = perturbed(in); break;
-    case 2: m = two_spheres(in); break;
-    default: m = star(in); break;
+    case 0:
+      m = from_raw(in);
+      break;
+    case 1:
+      m = perturbed(in);
+      break;
+    case 2:
+      m = two_spheres(in);
+      break;
+    default:
+      m = star(in);
+      break;
   }
   static const bool verbose = std::getenv("ASMESH_FUZZ_VERBOSE") != nullptr;
   if (m == nullptr) {
@@ -192,7 +200,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const fuzz::Arrays before = fuzz::arrays_of(m);
   // ASMESH_FUZZ_DUMP=FILE.off writes the created mesh (for a reproducer
   // that needs no harness).
-  if (const char* dump = std::getenv("ASMESH_FUZZ_DUMP")) asm_mesh_write(m, dump, ASM_FORMAT_AUTO, nullptr);
+  if (const char* dump = std::getenv("ASMESH_FUZZ_DUMP"))
+    asm_mesh_write(m, dump, ASM_FORMAT_AUTO, nullptr);
   if (verbose) {
     double volume = 0;
     asm_mesh_volume(&volume, m, ASM_ALL_SURFACES);
@@ -226,7 +235,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     fuzz::check_valid_mesh(m);
     size_t nv = 0;
     asm_mesh_vertex_count(&nv, m);
-    if (nv > static_cast<size_t>(kMaxVertices)) fuzz::fuzz_fail("restructure exceeded the node cap");
+    if (nv > static_cast<size_t>(kMaxVertices))
+      fuzz::fuzz_fail("restructure exceeded the node cap");
     if (report.nodes_out != static_cast<int64_t>(nv) ||
         report.nodes_in != static_cast<int64_t>(before.xyz.size() / 3))
       fuzz::fuzz_fail("the report's node counts disagree with the mesh");
