@@ -322,6 +322,133 @@ void canonical_order(std::vector<std::int32_t>& tri, std::size_t nv) {
     std::copy(sorted[f].begin(), sorted[f].end(), tri.begin() + static_cast<std::ptrdiff_t>(3 * f));
 }
 
+// Counts a Draco mesh header claims, read before Draco decodes anything.
+// Draco 1.5.5's edgebreaker decoder sizes its tables by the claimed face
+// count before looking at the data (found by fuzzing: a 500-byte file made
+// it ask for 4.7 GB); the sequential decoder bounds its count by the bytes
+// left. This reads the header (DRACO, version, type, method, flags), skips
+// the metadata and reads the connectivity counts as Draco 1.5.5 does
+// (bitstream versions 1.x..2.2), so that they can be held to the limits
+// first. Where the data ends early or is malformed the check stops
+// quietly: Draco then refuses the data itself.
+class DracoPeek {
+ public:
+  DracoPeek(const unsigned char* p, std::size_t n) : p_(p), end_(p + n) {}
+  std::size_t left() const { return static_cast<std::size_t>(end_ - p_); }
+  bool u8(std::uint32_t& v) {
+    if (p_ == end_) return false;
+    v = *p_++;
+    return true;
+  }
+  bool u16(std::uint32_t& v) {
+    if (left() < 2) return false;
+    v = static_cast<std::uint32_t>(p_[0]) | static_cast<std::uint32_t>(p_[1]) << 8;
+    p_ += 2;
+    return true;
+  }
+  bool u32(std::uint32_t& v) {
+    if (left() < 4) return false;
+    v = 0;
+    for (int i = 3; i >= 0; --i) v = v << 8 | p_[i];
+    p_ += 4;
+    return true;
+  }
+  // Draco's DecodeVarint<uint32_t>: at most 5 bytes, high bits dropped.
+  bool varint(std::uint32_t& v) {
+    std::uint64_t value = 0;
+    for (int i = 0; i < 5; ++i) {
+      std::uint32_t byte = 0;
+      if (!u8(byte)) return false;
+      value |= static_cast<std::uint64_t>(byte & 0x7f) << (7 * i);
+      if (!(byte & 0x80)) {
+        v = static_cast<std::uint32_t>(value);
+        return true;
+      }
+    }
+    return false;
+  }
+  bool skip(std::size_t n) {
+    if (left() < n) return false;
+    p_ += n;
+    return true;
+  }
+  // A (geometry) metadata block: entries and nested sub-metadata.
+  bool skip_metadata() {
+    std::uint64_t pending = 1;
+    bool root = true;
+    while (pending > 0) {
+      --pending;
+      std::uint32_t n = 0;
+      if (!root && (!u8(n) || !skip(n))) return false;  // sub-metadata name
+      root = false;
+      std::uint32_t entries = 0;
+      if (!varint(entries)) return false;
+      for (std::uint32_t i = 0; i < entries; ++i) {
+        std::uint32_t size = 0;
+        if (!u8(n) || !skip(n) || !varint(size) || size == 0 || !skip(size)) return false;
+      }
+      std::uint32_t subs = 0;
+      if (!varint(subs) || subs > left()) return false;
+      pending += subs;
+    }
+    return true;
+  }
+
+ private:
+  const unsigned char* p_;
+  const unsigned char* end_;
+};
+
+void check_draco_counts(const void* data, std::size_t size, const ReadLimits& limits,
+                        const std::string& where) {
+  DracoPeek in(static_cast<const unsigned char*>(data), size);
+  std::uint32_t major = 0, minor = 0, type = 0, method = 0, flags = 0;
+  if (size < 5 || std::memcmp(data, "DRACO", 5) != 0) return;
+  in.skip(5);
+  if (!in.u8(major) || !in.u8(minor) || !in.u8(type) || !in.u8(method) || !in.u16(flags)) return;
+  const std::uint32_t version = major << 8 | minor;
+  if (type != draco::TRIANGULAR_MESH) return;
+  if (version >= 0x0103 && (flags & METADATA_FLAG_MASK)) {
+    std::uint32_t att_metadata = 0;
+    if (!in.varint(att_metadata)) return;
+    for (std::uint32_t i = 0; i < att_metadata; ++i) {
+      std::uint32_t id = 0;
+      if (!in.varint(id) || !in.skip_metadata()) return;
+    }
+    if (!in.skip_metadata()) return;
+  }
+  const bool fixed = version < 0x0200;  // counts as uint32, later varints
+  auto count = [&](std::uint32_t& v) { return fixed ? in.u32(v) : in.varint(v); };
+  std::uint32_t faces = 0, vertices = 0;
+  if (method == draco::MESH_SEQUENTIAL_ENCODING) {
+    // (Draco bounds the faces by the bytes left itself.)
+    if (version < 0x0202 ? !(in.u32(faces) && in.u32(vertices))
+                         : !(in.varint(faces) && in.varint(vertices)))
+      return;
+  } else if (method == draco::MESH_EDGEBREAKER_ENCODING) {
+    std::uint32_t traversal = 0, new_vertices = 0, attribute_data = 0, symbols = 0, splits = 0;
+    if (!in.u8(traversal)) return;
+    if (version < 0x0202 && !count(new_vertices)) return;
+    if (!count(vertices) || !count(faces) || !in.u8(attribute_data) || !count(symbols) ||
+        !count(splits))
+      return;
+    // The standard traversal stores at least one bit per symbol (and Draco
+    // allows at most 4/3 faces per symbol); the valence traversal is
+    // entropy coded, bounded only by the limits below.
+    if (traversal == draco::MESH_EDGEBREAKER_STANDARD_ENCODING && symbols / 8 > in.left())
+      fail(ASM_E_FORMAT, where, ": the Draco data claims ", symbols,
+           " edgebreaker symbols (at least one bit each), but only ", in.left(), " bytes follow");
+  } else {
+    return;
+  }
+  if (faces > limits.max_triangles)
+    fail(ASM_E_LIMIT, where, ": the Draco data claims ", faces,
+         " triangles, more than the triangle limit of ", limits.max_triangles);
+  if (vertices > limits.max_vertices)
+    fail(ASM_E_LIMIT, where, ": the Draco data claims ", vertices,
+         " vertices, more than the vertex limit of ", limits.max_vertices);
+}
+
 MeshData decode(const void* data, std::size_t size, const ReadLimits& limits,
                 const std::string& where) {
   if (!data || size == 0) fail(ASM_E_FORMAT, where, ": empty Draco data");
@@ -335,6 +462,7 @@ MeshData decode(const void* data, std::size_t size, const ReadLimits& limits,
          "a triangle mesh is needed");
   if (type.value() != draco::TRIANGULAR_MESH)
     fail(ASM_E_FORMAT, where, ": unknown Draco geometry type ", static_cast<int>(type.value()));
+  check_draco_counts(data, size, limits, where);
   buffer.Init(static_cast<const char*>(data), size);
   draco::Decoder decoder;
   // Quantized values come out as integers with their parameters, and are

@@ -303,9 +303,12 @@ static void test_huge_claims_draco(void** state) {
   assert_null(m);
   expect_no_allocation(NULL, 0, buf, n);
   free(buf);
+  /* Beyond the triangle cap: refused from the header, before Draco runs. */
   buf = draco_claiming(&n, 0xffffffffu, 0xffffffffu);
   m = (asm_mesh*)TU_POISON;
-  EXPECT_ERROR(asm_mesh_decode(&m, buf, n, NULL), ASM_E_FORMAT, "invalid Draco data");
+  EXPECT_ERROR(asm_mesh_decode(&m, buf, n, NULL), ASM_E_LIMIT,
+               "the Draco data claims 4294967295 triangles, more than the triangle limit of "
+               "40000016");
   assert_null(m);
   expect_no_allocation(NULL, 0, buf, n);
   free(buf);

@@ -203,6 +203,24 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (const char* dump = std::getenv("ASMESH_FUZZ_DUMP"))
     asm_mesh_write(m, dump, ASM_FORMAT_AUTO, nullptr);
   if (verbose) {
+    const int32_t keys[] = {ASM_PARAM_MAX_PASSES,   ASM_PARAM_ALPHA,      ASM_PARAM_GAP_COEFFICIENT,
+                            ASM_PARAM_EPSILON,      ASM_PARAM_RELAX_STEP, ASM_PARAM_MAX_LENGTH,
+                            ASM_PARAM_MAX_VERTICES, ASM_PARAM_MAX_THREADS};
+    std::fprintf(stderr, "params:");
+    for (int32_t key : keys) {
+      int32_t type = 0;
+      asm_param_type(&type, key);
+      if (type == ASM_PARAM_TYPE_INT) {
+        int64_t v = 0;
+        asm_params_get_int(&v, params, key);
+        std::fprintf(stderr, " %s=%" PRId64, asm_param_name(key), v);
+      } else {
+        double v = 0;
+        asm_params_get_double(&v, params, key);
+        std::fprintf(stderr, " %s=%.17g", asm_param_name(key), v);
+      }
+    }
+    std::fprintf(stderr, "\n");
     double volume = 0;
     asm_mesh_volume(&volume, m, ASM_ALL_SURFACES);
     std::fprintf(stderr, "mode %d: created, %zu nodes, volume %.17g\n", mode, before.xyz.size() / 3,

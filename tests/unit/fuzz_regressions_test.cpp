@@ -48,6 +48,12 @@ const Case kCases[] = {
     // permutation's values would silently reorder the vertices).
     {"fuzz_read_draco", "two_vertex_index_attributes.drc", ASM_E_FORMAT,
      "attributes 1 and 3 are both named 'asm_vertex_index'"},
+    // Draco 1.5.5's edgebreaker decoder sized its tables by the header's
+    // face count (~1.2e9 here, in 500 bytes): 4.7 GB asked for. The header
+    // is now read first and held to the limits and to the data left.
+    {"fuzz_read_draco", "edgebreaker_claims_1e9_faces.drc", ASM_E_FORMAT,
+     "the Draco data claims 1179010630 edgebreaker symbols (at least one bit each), but only 194 "
+     "bytes follow"},
     // The same through asm_mesh_decode, the field of that name with 3
     // components (the re-encoded mesh failed: "asm_vertex_index has 3
     // components").
