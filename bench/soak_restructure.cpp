@@ -1,80 +1,74 @@
-// Soak run (issue #6, item 5): a surface deformed by axisymmetric strain,
+// Soak runs (issue #6, item 5): a surface in axisymmetric strain,
 // restructured again and again, must not drift in quality or volume.
 //
-//   bench_soak_restructure [REPEATS=10000] [EVERY=1000]
+//   bench_soak_restructure [cycle|cycle-normal|fixed|drop] [N=10000] [EVERY=1000] [PROBE=25]
 //
-// A unit sphere (level 2, alpha = 0.3) is stretched by u = E x, E =
-// diag(-1/2, -1/2, 1), with asm_step (host linear flow, full velocity) to
-// t = 0.8 (aspect ratio e^1.2 = 3.3); that mesh is then restructured REPEATS
-// times in a row. Every EVERY repeats it prints the node count, edge-ratio
-// mean and std, min angle, share of Nc 5-7, and the volume relative to the
-// start of the soak. Public C API only.
-#include <cmath>
+// cycle (default): N steps of the periodic strain of tests/soak/soak.hpp
+//   (stretched to aspect ratio 3.3 and back every 250 steps, restructured
+//   after every step); a row every EVERY steps (a multiple of 250: the
+//   surface is then a sphere again, so the rows compare like with like), and
+//   the quality measured every PROBE steps for the envelope printed at the
+//   end (the worst values over every phase of the cycle). Nodes move with
+//   the full velocity u; cycle-normal moves them with n (n . u) instead.
+// fixed: the sphere stretched once to aspect ratio 3.3, then N
+//   asm_restructure calls on the same mesh.
+// drop: N steps of a drop in shear, Ca 0.3, lambda 1 (as `asmesh simulate`
+//   with its defaults, one thread).
+//
+// Each row: step, time, node count, edge ratio l/l0 mean, std, min, max,
+// min and max angle, the valence histogram (Nc = 3..9), V / V0 - 1 and, for
+// the cycle at period ends, max | |x| - 1 |. Public C API only; the
+// scenarios are those of the CI test soak.short (tests/soak/).
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <string>
 
-#include "asmesh/asmesh.h"
-
-namespace {
-
-bool ok(asm_status st, const char* what) {
-  if (st == ASM_OK) return true;
-  std::fprintf(stderr, "bench_soak_restructure: %s: %s: %s\n", what, asm_status_string(st),
-               asm_last_error());
-  return false;
-}
-
-void print_row(long repeat, const asm_mesh* m, const asm_params* p, double v0) {
-  asm_quality q{};
-  q.struct_size = sizeof q;
-  double v = 0;
-  if (!ok(asm_mesh_quality(&q, m, p), "quality") || !ok(asm_mesh_volume(&v, m, ASM_ALL_SURFACES), "volume"))
-    std::exit(1);
-  long n57 = q.valence[5] + q.valence[6] + q.valence[7];
-  std::printf("%8ld %7lld %8.4f %8.4f %8.2f %7.2f%% %+11.3e\n", repeat, static_cast<long long>(q.vertices),
-              q.edge_ratio_mean, q.edge_ratio_std, q.min_angle_deg,
-              100.0 * static_cast<double>(n57) / static_cast<double>(q.vertices), v / v0 - 1);
-  std::fflush(stdout);
-}
-
-}  // namespace
+#include "../tests/soak/soak.hpp"
 
 int main(int argc, char** argv) {
-  const long repeats = argc > 1 ? std::atol(argv[1]) : 10000;
-  const long every = argc > 2 ? std::atol(argv[2]) : 1000;
-  asm_params* p = nullptr;
-  asm_mesh* m = nullptr;
-  asm_velocity* u = nullptr;
-  double g[9];
-  if (!ok(asm_params_create(&p), "params") || !ok(asm_params_set_double(p, ASM_PARAM_ALPHA, 0.3), "alpha") ||
-      !ok(asm_params_set_int(p, ASM_PARAM_NORMAL_VELOCITY, 0), "normal_velocity") ||
-      !ok(asm_mesh_create_sphere(&m, 2, 1.0, nullptr), "sphere") ||
-      !ok(asm_flow_gradient(g, ASM_FLOW_AXISYMMETRIC_STRAIN), "gradient") ||
-      !ok(asm_velocity_create_linear(&u, g, nullptr), "velocity"))
-    return 1;
-  asm_step_report sr{};
-  sr.struct_size = sizeof sr;
-  if (!ok(asm_restructure(m, p, nullptr), "initial restructure")) return 1;
-  if (!ok(asm_advance(m, p, u, 0.8, 100000, &sr), "advance")) return 1;
-  double v0 = 0;
-  if (!ok(asm_mesh_volume(&v0, m, ASM_ALL_SURFACES), "volume")) return 1;
-  std::printf("strained to t = 0.8 in %lld steps; then %ld restructurings\n",
-              static_cast<long long>(sr.steps), repeats);
-  std::printf("%8s %7s %8s %8s %8s %8s %11s\n", "repeat", "nodes", "l/l0", "std", "minang", "Nc5-7",
-              "dV/V");
-  print_row(0, m, p, v0);
-  long not_converged = 0;
-  for (long r = 1; r <= repeats; ++r) {
-    const asm_status st = asm_restructure(m, p, nullptr);
-    if (st == ASM_E_NOT_CONVERGED)
-      ++not_converged;
-    else if (!ok(st, "restructure"))
-      return 1;
-    if (r % every == 0 || r == repeats) print_row(r, m, p, v0);
+  const char* mode = argc > 1 ? argv[1] : "cycle";
+  const long n = argc > 2 ? std::atol(argv[2]) : 10000;
+  const long every = argc > 3 ? std::atol(argv[3]) : 1000;
+  const long probe = argc > 4 ? std::atol(argv[4]) : 25;
+  if (n < 1 || every < 1 ||
+      (std::strcmp(mode, "cycle") && std::strcmp(mode, "cycle-normal") &&
+       std::strcmp(mode, "fixed") && std::strcmp(mode, "drop"))) {
+    std::fprintf(stderr,
+                 "usage: bench_soak_restructure [cycle|cycle-normal|fixed|drop] [N=10000] "
+                 "[EVERY=1000] [PROBE=25]\n");
+    return 2;
   }
-  std::printf("not converged: %ld of %ld\n", not_converged, repeats);
-  asm_velocity_destroy(u);
-  asm_mesh_destroy(m);
-  asm_params_destroy(p);
+  const auto t0 = std::chrono::steady_clock::now();
+  soak::Envelope rows, all;
+  long not_converged = 0;
+  std::string error;
+  std::printf("bench_soak_restructure %s %ld %ld %ld\n", mode, n, every, probe);
+  soak::print_header(stdout);
+  auto on_sample = [&](const soak::Sample& s) {
+    rows.add(s);
+    soak::print_sample(stdout, s);
+  };
+  bool ok = false;
+  if (!std::strncmp(mode, "cycle", 5)) {
+    ok = soak::run_strain_cycle(
+        n, every, probe, on_sample, [&](const soak::Sample& s) { all.add(s); }, &not_converged,
+        &error, std::strcmp(mode, "cycle-normal") == 0 ? 1 : 0);
+  } else if (!std::strcmp(mode, "fixed")) {
+    ok = soak::run_fixed_point(n, every, on_sample, &not_converged, &error);
+  } else {
+    ok = soak::run_drop_shear(n, every, on_sample, &not_converged, &error);
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  rows.not_converged = all.not_converged = not_converged;
+  soak::print_envelope(stdout, "rows", rows);
+  if (all.samples > 0) soak::print_envelope(stdout, "every probe", all);
+  std::printf("wall time %.1f s\n", seconds);
+  if (!ok) {
+    std::fprintf(stderr, "bench_soak_restructure: %s\n", error.c_str());
+    return 1;
+  }
   return 0;
 }

@@ -27,7 +27,10 @@
  *              --kmax K (stop when the largest curvature reaches K;
  *              default 25, quick 4), --normal (move the nodes with the
  *              normal velocity n (n . u) instead of u)
- *   tip:       --dt T (default 0.02), --t T (end time, default 1)
+ *   tip:       --dt T (default 0.02), --t T (end time, default 1);
+ *              --calls N instead: a fixed spheroid (the strained sphere
+ *              at t = 1) restructured N times, no flow (report after 1, 10,
+ *              100 and N calls)
  *   gap:       --h H (the gap; default 0.05 and 0.01, quick 0.05),
  *              --alpha A (default 0.2, quick 0.3), --level K (input spheres;
  *              default 4, quick 3)
@@ -318,20 +321,64 @@ static double spheroid_target(double a, double alpha) {
   return sum;
 }
 
+/* The facing weight of the gap length scale (the library's facing_weight,
+ * docs/remesher.md "Gap length scale"): c = -n . n' is the cosine of the
+ * angle between the surfaces, n' the other surface's normal at its closest
+ * point; the weight is 1 up to 30 degrees, 0 from 90 degrees, smoothstep in
+ * c between, and 1 where the node is on or inside the other surface
+ * (inside <= 0, inside = n' . (x - x')). */
+static double facing_weight(double c, double inside) {
+  const double hi = cos(M_PI / 6.0);
+  double t;
+  if (!(inside > 0)) return 1.0;
+  t = c / hi;
+  if (t < 0) t = 0;
+  if (t > 1) t = 1;
+  return t * t * (3.0 - 2.0 * t);
+}
+
+/* L with the gap scale: min(Lb, w L2 + (1 - w) Lb), Lb = min(L0, L1). */
+static double gap_length(double Lb, double L2, double w) {
+  return L2 < Lb ? Lb - w * (Lb - L2) : Lb;
+}
+
 /* Integral of rho0 dS over two unit spheres whose surfaces are h apart, with
- * L = min(1, L1 = 1, L2) and L2 = c2 (L_R g)^1/2 (eq. 7), L_R = 1/2 (eq. 8),
- * g the distance to the other sphere; theta from the axis towards it. */
+ * L = gap_length(1, L2, w): L0 = L1 = 1, L2 = c2 (L_R g)^1/2 (eq. 7),
+ * L_R = 1/2 (eq. 8), g the distance to the other sphere, w the facing
+ * weight of the angle between the spheres' normals at the two closest
+ * points; theta from the axis towards the other sphere. */
 static double two_sphere_target(double h, double c2, double alpha) {
   const int m = 400000;
+  const double D = 2.0 + h; /* distance of the centres */
   double sum = 0.0;
   int i;
   for (i = 0; i < m; ++i) {
     /* points crowd near theta = 0 (t^2 spacing), where L2 varies fastest */
     const double t0 = (double)i / m, t1 = (double)(i + 1) / m;
     const double th0 = M_PI * t0 * t0, th1 = M_PI * t1 * t1, th = 0.5 * (th0 + th1);
+    const double dz = D - cos(th);
+    const double dist = sqrt(sin(th) * sin(th) + dz * dz); /* to the other centre */
+    const double g = dist - 1.0;
+    /* the other sphere's normal at the closest point is (x - c') / |x - c'|,
+     * so c = -n . n' = (D cos th - 1) / dist */
+    const double c = (D * cos(th) - 1.0) / dist;
+    const double L = c2 > 0 ? gap_length(1.0, c2 * sqrt(0.5 * g), facing_weight(c, g)) : 1.0;
+    sum += rho0(L, alpha) * 2.0 * M_PI * sin(th) * (th1 - th0);
+  }
+  return 2.0 * sum;
+}
+
+/* The same without the facing weight (eq. 7 everywhere), for comparison. */
+static double two_sphere_target_unweighted(double h, double c2, double alpha) {
+  const int m = 400000;
+  double sum = 0.0;
+  int i;
+  for (i = 0; i < m; ++i) {
+    const double t0 = (double)i / m, t1 = (double)(i + 1) / m;
+    const double th0 = M_PI * t0 * t0, th1 = M_PI * t1 * t1, th = 0.5 * (th0 + th1);
     const double dz = 2.0 + h - cos(th);
     const double g = sqrt(sin(th) * sin(th) + dz * dz) - 1.0;
-    double L = c2 > 0 ? c2 * sqrt(0.5 * g) : 1.0;
+    double L = c2 * sqrt(0.5 * g);
     if (L > 1.0) L = 1.0;
     sum += rho0(L, alpha) * 2.0 * M_PI * sin(th) * (th1 - th0);
   }
@@ -735,31 +782,113 @@ done:
   return rc;
 }
 
+/* Signed distance (+ outside) of (x, y, z) from the spheroid
+ * (x^2 + y^2) / b^2 + z^2 / a^2 = 1: Newton on the meridian ellipse's
+ * parametric angle. */
+static double spheroid_distance(double a, double b, const double *x) {
+  const double r = sqrt(x[0] * x[0] + x[1] * x[1]), z = x[2];
+  double t = atan2(r / b, z / a), er, ez;
+  int it;
+  for (it = 0; it < 50; ++it) {
+    const double sr = b * sin(t), sz = a * cos(t), dr = b * cos(t), dz = -a * sin(t);
+    const double f = (sr - r) * dr + (sz - z) * dz;
+    const double fp = dr * dr + dz * dz - (sr - r) * sr - (sz - z) * sz;
+    const double step = f / fp;
+    t -= step;
+    if (fabs(step) < 1e-15) break;
+  }
+  er = b * sin(t);
+  ez = a * cos(t);
+  return (r * r / (b * b) + z * z / (a * a) >= 1.0 ? 1.0 : -1.0) *
+         sqrt((r - er) * (r - er) + (z - ez) * (z - ez));
+}
+
+/* A fixed spheroid (a = e, b = a^-1/2: the strained sphere at t = 1, tip
+ * curvature e^2) restructured `calls` times with alpha alternating 0.3 and
+ * 0.27, so that every call moves, adds and removes nodes; no flow. Prints
+ * the tip curvature and where the nodes are against the exact surface. */
+static int fixed_spheroid(int calls) {
+  const double a = exp(1.0), b = 1.0 / sqrt(a), k_tip = a / (b * b), r_tip = 1.0 / k_tip;
+  asm_mesh *mesh = NULL;
+  asm_params *p = NULL;
+  int c, rc = 1;
+  printf("Fixed spheroid a = %.4f, b = %.4f (tip curvature %.3f, radius r = %.4f), level-4 "
+         "input, restructured with alpha 0.3 / 0.27 alternately:\n",
+         a, b, k_tip, r_tip);
+  printf("%6s %6s %8s %9s %9s %12s %12s %12s\n", "calls", "N", "kmax", "vs exact", "short/r",
+         "apex d/r", "shoulder d/r", "mean d");
+  if (failed(asm_mesh_create_ellipsoid(&mesh, 4, b, b, a, NULL), "ellipsoid")) goto done;
+  for (c = 1; c <= calls; ++c) {
+    asm_restructure_report rep;
+    if (params_alpha(&p, c % 2 ? 0.3 : 0.27) || restructure(mesh, p, &rep)) goto done;
+    asm_params_destroy(p);
+    p = NULL;
+    if (c == 1 || c == 10 || c == 100 || c == calls) {
+      mesh_data d;
+      double kmax = 0, top = 0, apex = 0, shoulder = 0, mean = 0;
+      size_t i, na = 0, ns = 0;
+      if (params_alpha(&p, 0.3) || max_curvature(&kmax, mesh, p) || mesh_data_get(&d, mesh))
+        goto done;
+      for (i = 0; i < d.n; ++i) {
+        const double *x = d.xyz + 3 * i, depth = (a - fabs(x[2])) / r_tip;
+        const double dist = spheroid_distance(a, b, x);
+        if (fabs(x[2]) > top) top = fabs(x[2]);
+        mean += dist / (double)d.n;
+        if (depth < 0.5) {
+          apex += dist;
+          ++na;
+        } else if (depth >= 1 && depth < 8) {
+          shoulder += dist;
+          ++ns;
+        }
+      }
+      printf("%6d %6zu %8.3f %+8.1f%% %9.4f %+12.4f %+12.4f %+12.2e\n", c, d.n, kmax,
+             100.0 * (kmax / k_tip - 1.0), (a - top) / r_tip, na ? apex / na / r_tip : 0.0,
+             ns ? shoulder / ns / r_tip : 0.0, mean);
+      mesh_data_free(&d);
+    }
+  }
+  printf("  (apex: nodes within 0.5 r of the tip height, shoulders 1-8 r below it; d the "
+         "signed distance from the exact spheroid, + outside)\n");
+  rc = 0;
+done:
+  asm_params_destroy(p);
+  asm_mesh_destroy(mesh);
+  return rc;
+}
+
 /* Where the blunting of the strained tip comes from: the same flow stepped
- * with and without restructuring, with the full or the normal velocity. */
+ * with and without restructuring, with the full or the normal velocity.
+ * The reference is the exact image of the unit sphere under the Heun steps
+ * themselves (for the linear u, Heun is x -> (I + dt E + dt^2 E^2 / 2) x:
+ * the spheroid a = (1 + dt + dt^2/2)^n, b = (1 - dt/2 + dt^2/8)^n, tip
+ * curvature a / b^2), so any dt -- 1, 10 or 100 restructurings up to t = 1
+ * with --dt 1, 0.1, 0.01 -- is compared with its own exact surface. */
 static int cmd_tip(double dt, double t_end) {
   static const char *how[3] = {"by hand, no restructuring", "by hand + asm_restructure",
                                "asm_step"};
-  double G[9];
+  double G[9], A, B;
   int mode, normal, k, steps;
   asm_params *p = NULL;
   if (dt <= 0) dt = 0.02;
   if (t_end <= 0) t_end = 1.0;
   steps = (int)floor(t_end / dt + 0.5);
+  A = pow(1.0 + dt + 0.5 * dt * dt, steps);
+  B = pow(1.0 - 0.5 * dt + 0.125 * dt * dt, steps);
   if (params_alpha(&p, 0.3) ||
       failed(asm_flow_gradient(G, ASM_FLOW_AXISYMMETRIC_STRAIN), "asm_flow_gradient"))
     return 1;
   printf("Tip of the strained sphere at t = %g (dt %g, %d Heun steps), alpha 0.3: exact tip "
-         "z = e^t = %.4f, tip curvature e^2t = %.3f\n",
-         steps * dt, dt, steps, exp(steps * dt), exp(2.0 * steps * dt));
+         "z = %.4f, tip curvature %.3f (Heun's image of the sphere; e^t = %.4f, e^2t = %.3f)\n",
+         steps * dt, dt, steps, A, A / (B * B), exp(steps * dt), exp(2.0 * steps * dt));
   printf("%-28s %-9s %6s %8s %9s %8s %9s\n", "stepping", "velocity", "N", "top z", "short by",
-         "kmax", "vs e^2t");
+         "kmax", "vs exact");
   for (mode = 0; mode < 3; ++mode)
     for (normal = 0; normal < 2; ++normal) {
       asm_mesh *mesh = NULL;
       asm_velocity *vel = NULL;
       mesh_data d;
-      double kmax = 0, top = -INFINITY, t;
+      double kmax = 0, top = -INFINITY;
       size_t i;
       int rc = 1;
       asm_restructure_report rep;
@@ -778,12 +907,11 @@ static int cmd_tip(double dt, double t_end) {
           if (mode == 1 && restructure(mesh, p, &rep)) goto next;
         }
       }
-      t = steps * dt;
       if (max_curvature(&kmax, mesh, p) || mesh_data_get(&d, mesh)) goto next;
       for (i = 0; i < d.n; ++i)
         if (d.xyz[3 * i + 2] > top) top = d.xyz[3 * i + 2];
       printf("%-28s %-9s %6zu %8.4f %9.4f %8.3f %+8.1f%%\n", how[mode], normal ? "n (n.u)" : "u",
-             d.n, top, exp(t) - top, kmax, 100.0 * (kmax / exp(2.0 * t) - 1.0));
+             d.n, top, A - top, kmax, 100.0 * (kmax / (A / (B * B)) - 1.0));
       mesh_data_free(&d);
       rc = 0;
     next:
@@ -841,11 +969,13 @@ static int gap_case(double h, double alpha, int level) {
   asm_restructure_report rep;
   asm_quality q;
   mesh_data d;
-  double *gap = NULL, *L = NULL, *curv = NULL, *l0 = NULL, *nodeL2 = NULL;
-  double t0, sum_l = 0, sum_pred = 0, sum_L = 0, sum_l0 = 0, hmin = INFINITY;
+  double *gap = NULL, *L = NULL, *curv = NULL, *l0 = NULL, *nodeL2 = NULL, *nrm = NULL,
+         *wgt = NULL;
+  double t0, sum_l = 0, sum_pred = 0, sum_L = 0, sum_l0 = 0, hmin = INFINITY, vol[2] = {0, 0};
   const double exact = two_sphere_target(h, c2, alpha),
+               exact_unweighted = two_sphere_target_unweighted(h, c2, alpha),
                exact_nogap = 2.0 * 4.0 * M_PI * rho0(1.0, alpha);
-  size_t i, e, n_gap = 0;
+  size_t i, e, n_gap = 0, n_far = 0, n_w0 = 0;
   char stem[64], name[96];
   FILE *f = NULL;
   int rc = 1;
@@ -861,16 +991,24 @@ static int gap_case(double h, double alpha, int level) {
   gap = geometry(mesh, p, ASM_GEOMETRY_GAP, d.n);
   L = geometry(mesh, p, ASM_GEOMETRY_LENGTH_SCALE, d.n);
   curv = geometry(mesh, p, ASM_GEOMETRY_CURVATURES, d.n);
+  nrm = geometry(mesh, p, ASM_GEOMETRY_NORMALS, d.n);
   l0 = edge_l0(mesh, p, &d);
-  if (!gap || !L || !curv || !l0) goto done;
+  if (!gap || !L || !curv || !nrm || !l0 || failed(asm_mesh_volume(&vol[0], mesh, 0), "volume") ||
+      failed(asm_mesh_volume(&vol[1], mesh, 1), "volume"))
+    goto done;
 
-  /* alpha L2 at each node from eq. (7-8): h from ASM_GEOMETRY_GAP, L1 from
-   * the node's curvatures, L1' from those of the nearest node of the other
-   * surface (closest point, eq. 8). Brute force: a few thousand nodes. */
+  /* L at each node from eq. (5-8) with the facing weight: h from
+   * ASM_GEOMETRY_GAP, L1 from the node's curvatures, L1' and the normal n'
+   * from those of the nearest node of the other surface (closest point,
+   * eq. 8), L0 the surface's volume radius. Brute force: a few thousand
+   * nodes. */
   nodeL2 = xmalloc(d.n * sizeof *nodeL2);
+  wgt = xmalloc(d.n * sizeof *wgt);
   for (i = 0; i < d.n; ++i) {
     size_t j, best = i;
-    double bd = INFINITY, L1, L1p, LR;
+    double bd = INFINITY, L1, L1p, LR, Lb, c = 0, in = 0;
+    const double L0s = cbrt(3.0 * vol[d.surface[i]] / (4.0 * M_PI));
+    int a;
     for (j = 0; j < d.n; ++j) {
       double dx, dy, dz, dd;
       if (d.surface[j] == d.surface[i]) continue;
@@ -886,15 +1024,24 @@ static int gap_case(double h, double alpha, int level) {
     L1 = curvature_length(curv[2 * i], curv[2 * i + 1]);
     L1p = curvature_length(curv[2 * best], curv[2 * best + 1]);
     LR = 1.0 / (1.0 / L1 + 1.0 / L1p);
-    nodeL2[i] = c2 * sqrt(LR * gap[i]);
+    for (a = 0; a < 3; ++a) {
+      c -= nrm[3 * i + a] * nrm[3 * best + a];
+      in += nrm[3 * best + a] * (d.xyz[3 * i + a] - d.xyz[3 * best + a]);
+    }
+    wgt[i] = facing_weight(c, in);
+    Lb = L1 < L0s ? L1 : L0s;
+    nodeL2[i] = gap_length(Lb, c2 * sqrt(LR * gap[i]), wgt[i]);
     if (gap[i] < hmin) hmin = gap[i];
+    if (wgt[i] == 0) ++n_w0;
+    /* the far hemispheres: beyond each sphere's centre, seen from the gap */
+    if (d.surface[i] == 0 ? d.xyz[3 * i + 2] < ca[2] : d.xyz[3 * i + 2] > cb[2]) ++n_far;
   }
 
   snprintf(stem, sizeof stem, "gap_h%g", h);
   snprintf(name, sizeof name, "%s_edges.csv", stem);
   f = open_csv(name);
   if (!f) goto done;
-  fprintf(f, "surface,rho,z,l,l0,alpha_L,alpha_L2_eq7,h,alpha,c2\n");
+  fprintf(f, "surface,rho,z,l,l0,alpha_L,alpha_L_eq5_8,h,alpha,c2,facing_weight\n");
   for (e = 0; e < d.ne; ++e) {
     const int32_t u = d.edge[2 * e], v = d.edge[2 * e + 1];
     const double *x = d.xyz + 3 * u, *y = d.xyz + 3 * v;
@@ -902,8 +1049,8 @@ static int gap_case(double h, double alpha, int level) {
     const double rho = sqrt(mx * mx + my * my), l = edge_length(&d, e);
     const double aL = alpha * 0.5 * (L[u] + L[v]), aL2 = alpha * 0.5 * (nodeL2[u] + nodeL2[v]);
     const double hh = 0.5 * (gap[u] + gap[v]);
-    fprintf(f, "%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%g,%g\n", d.surface[u], rho, mz, l, l0[e],
-            aL, aL2, hh, alpha, c2);
+    fprintf(f, "%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%g,%g,%.6g\n", d.surface[u], rho, mz, l,
+            l0[e], aL, aL2, hh, alpha, c2, 0.5 * (wgt[u] + wgt[v]));
     /* "near the gap": the film where the gap is at most 2 h (rho^2 <~ h) */
     if (hh <= 2.0 * h) {
       sum_l += l;
@@ -922,12 +1069,16 @@ static int gap_case(double h, double alpha, int level) {
   printf("h = %g, c2 = %.1f, alpha = %.2f, two level-%d icospheres (%lld nodes in):\n", h, c2,
          alpha, level, (long long)rep.nodes_in);
   printf("  restructured: %lld nodes (%s, %d passes, %.1f s); int rho0 dS: mesh %.2f, exact "
-         "surfaces %.2f; without the gap scale (c2 = 0) %.1f\n",
+         "surfaces %.2f; without the gap scale (c2 = 0) %.1f; eq. 7 unweighted %.1f\n",
          (long long)q.vertices, rep.converged ? "converged" : "NOT converged", rep.passes,
-         now() - t0, q.target_nodes, exact, exact_nogap);
+         now() - t0, q.target_nodes, exact, exact_nogap, exact_unweighted);
+  printf("  far hemispheres: %zu nodes, %.1f per unit area (one sphere's rho0 = c0 / alpha^2 = "
+         "%.1f, ratio %.3f); facing weight 0 at %zu of %zu nodes\n",
+         n_far, (double)n_far / (4.0 * M_PI), rho0(1.0, alpha),
+         (double)n_far / (4.0 * M_PI) / rho0(1.0, alpha), n_w0, d.n);
   printf("  smallest node gap %.5f; %zu edges where the gap <= 2h:\n", hmin, n_gap);
   if (n_gap) {
-    printf("    mean l %.5f, mean alpha L2 (eq. 7-8) %.5f (ratio %.3f), mean alpha L "
+    printf("    mean l %.5f, mean alpha L (eq. 5-8, weighted) %.5f (ratio %.3f), mean alpha L "
            "(LENGTH_SCALE) %.5f, mean l0 (A.4) %.5f (l / l0 %.3f)\n",
            sum_l / n_gap, sum_pred / n_gap, sum_l / sum_pred, sum_L / n_gap, sum_l0 / n_gap,
            sum_l / sum_l0);
@@ -944,6 +1095,12 @@ static int gap_case(double h, double alpha, int level) {
           "gap h %g: the library's alpha L %.5f differs from eq. 7-8's %.5f by > 15 %%", h,
           sum_L / n_gap, sum_pred / n_gap);
   }
+  /* The far sides are not refined: their node density is an isolated
+   * sphere's (within 10 %: the count scatters by a few % about int rho0). */
+  check(fabs((double)n_far / (4.0 * M_PI) / rho0(1.0, alpha) - 1.0) < 0.10,
+        "gap h %g: %zu nodes on the far hemispheres, not within 10 %% of an isolated "
+        "sphere's %.1f",
+        h, n_far, 4.0 * M_PI * rho0(1.0, alpha));
   check(fabs((double)q.vertices - exact) < 0.10 * exact,
         "gap h %g: %lld nodes, not within 10 %% of int rho0 = %.1f on the exact spheres", h,
         (long long)q.vertices, exact);
@@ -956,6 +1113,8 @@ done:
   free(curv);
   free(l0);
   free(nodeL2);
+  free(nrm);
+  free(wgt);
   mesh_data_free(&d);
   asm_mesh_destroy(a);
   asm_mesh_destroy(b);
@@ -978,7 +1137,8 @@ static int cmd_gap(double h, double alpha, int level) {
 static int usage(void) {
   fprintf(stderr,
           "usage: example_paper sphere|particle|strain|gap|tip [--quick] [--out DIR]\n"
-          "         [--level K] [--dt T] [--kmax K] [--normal] [--h H] [--alpha A] [--t T]\n");
+          "         [--level K] [--dt T] [--kmax K] [--normal] [--h H] [--alpha A] [--t T]\n"
+          "         [--calls N]\n");
   return 2;
 }
 
@@ -1014,7 +1174,7 @@ static int number(double *out, const char *text, const char *what) {
 int main(int argc, char **argv) {
   const char *cmd;
   double dt = 0, kmax = 0, h = 0, alpha = 0, tend = 0, value;
-  int level = -1, normal = 0, i, rc;
+  int level = -1, normal = 0, calls = 0, i, rc;
   if (argc < 2) return usage();
   cmd = argv[1];
   for (i = 2; i < argc; ++i) {
@@ -1027,7 +1187,8 @@ int main(int argc, char **argv) {
       outdir = argv[++i];
     } else if (i + 1 < argc && (strcmp(o, "--level") == 0 || strcmp(o, "--dt") == 0 ||
                                 strcmp(o, "--kmax") == 0 || strcmp(o, "--h") == 0 ||
-                                strcmp(o, "--alpha") == 0 || strcmp(o, "--t") == 0)) {
+                                strcmp(o, "--alpha") == 0 || strcmp(o, "--t") == 0 ||
+                                strcmp(o, "--calls") == 0)) {
       if (number(&value, argv[++i], o)) return 2;
       if (strcmp(o, "--level") == 0) {
         if (value != floor(value) || value > 8) {
@@ -1041,6 +1202,12 @@ int main(int argc, char **argv) {
         kmax = value;
       } else if (strcmp(o, "--h") == 0) {
         h = value;
+      } else if (strcmp(o, "--calls") == 0) {
+        if (value != floor(value) || value > 100000) {
+          fprintf(stderr, "example_paper: --calls must be 1..100000\n");
+          return 2;
+        }
+        calls = (int)value;
       } else if (strcmp(o, "--t") == 0) {
         tend = value;
       } else {
@@ -1064,7 +1231,7 @@ int main(int argc, char **argv) {
   else if (strcmp(cmd, "gap") == 0)
     rc = cmd_gap(h, alpha, level);
   else if (strcmp(cmd, "tip") == 0)
-    rc = cmd_tip(dt, tend);
+    rc = calls > 0 ? fixed_spheroid(calls) : cmd_tip(dt, tend);
   else
     return usage();
   if (rc) return 1;

@@ -5,7 +5,8 @@ set -euo pipefail
 pkgs=(build-essential cmake pkg-config libeigen3-dev libomp-dev libdraco-dev
       libcmocka-dev libgtest-dev libnanoflann-dev libcli11-dev nlohmann-json3-dev
       python3-matplotlib python3-numpy gfortran clang libcgal-dev
-      libclang-rt-14-dev)  # libclang-rt-14-dev: libFuzzer and the sanitizer runtimes (tools/run-fuzz.sh)
+      libclang-rt-14-dev   # libFuzzer and the sanitizer runtimes (tools/run-fuzz.sh)
+      valgrind)            # memcheck of the C API tests (tools/run-valgrind-tests.sh)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -517,7 +517,10 @@ typedef struct asm_restructure_report {
  *
  * Errors (mesh unchanged): ASM_E_INVALID_ARGUMENT, ASM_E_CALLBACK (a callback
  * failed or returned a length <= 0 or NaN; the message names the vertex),
- * ASM_E_INVALID_MESH (input the fits cannot accept, with the reason),
+ * ASM_E_INVALID_MESH (input the fits cannot accept, with the reason; or a
+ * result that failed the final check -- non-finite, degenerate or folded
+ * triangles, a surface's volume off by more than a factor 4 -- because the
+ * input does not resolve its own surface: "restructuring this mesh failed"),
  * ASM_E_LIMIT (the target node count exceeds ASM_PARAM_MAX_VERTICES; checked
  * before refining). ASM_E_NOT_CONVERGED: the pass cap was reached; the mesh
  * IS restructured (valid, not fully equilibrated) and the report filled.

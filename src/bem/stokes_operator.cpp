@@ -19,6 +19,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 
 namespace asmesh {
 
@@ -198,8 +199,9 @@ bool parallel_worthwhile(std::int32_t n) { return std::int64_t(n) * n >= 200000;
 template <class Range, class Store>
 void sweep(std::int32_t n, const std::int32_t* surface_begin, const std::int32_t* surface,
            Range&& range, Store&& store) {
+  ParallelErrors errors;  // no exception may leave the region (core/parallel.hpp)
 #pragma omp parallel for schedule(static) if (parallel_worthwhile(n))
-  for (std::int32_t i = 0; i < n; ++i) {
+  for (std::int32_t i = 0; i < n; ++i) errors.run([&] {
     const std::int32_t b = surface_begin[surface[i]], e = surface_begin[surface[i] + 1];
     Acc2 a;
     range(i, 0, b, false, a);
@@ -207,7 +209,8 @@ void sweep(std::int32_t n, const std::int32_t* surface_begin, const std::int32_t
     range(i, i + 1, e, true, a);
     range(i, e, n, false, a);
     store(i, a);
-  }
+  });
+  errors.rethrow();
 }
 
 void check_size(const NodeVectors& v, std::size_t n, const char* what) {

@@ -67,12 +67,31 @@ Stage evaluate_stage(const SurfaceMesh& mesh, const VelocitySource& source, doub
     s.v = s.u;
     return s;
   }
+  // The projection's normal is the two-ring cubic one (third order; the
+  // paraboloid's second-order error times the tangential speed would move
+  // the surface: docs/evolve.md, "Normal velocity"). It changes the net flux
+  // of n . u by sum w (n' - n) . u, which the drop source had zeroed with the
+  // paraboloid normals (its flux correction): that difference is removed per
+  // surface as a uniform normal speed (w: the node's area weight).
   const VertexGeometry& g = geometry.checked();
+  const std::vector<Vec3> normal = two_ring_cubic_normals(mesh, g);
+  std::vector<double> flux(static_cast<std::size_t>(mesh.surface_count()), 0.0),
+      weight(flux.size(), 0.0);
+  for (index_t v = 0; v < mesh.vertex_slots(); ++v) {
+    if (mesh.vertex_deleted(v)) continue;
+    const Vec3 u(s.u[3 * v], s.u[3 * v + 1], s.u[3 * v + 2]);
+    const double w = area_weighted_normal(mesh, v).norm();
+    const auto surface = static_cast<std::size_t>(mesh.surface_of(v));
+    flux[surface] += w * (normal[v] - g.normal[v]).dot(u);
+    weight[surface] += w;
+  }
   s.v.assign(s.u.size(), 0.0);
   for (index_t v = 0; v < mesh.vertex_slots(); ++v) {
     if (mesh.vertex_deleted(v)) continue;
     const Vec3 u(s.u[3 * v], s.u[3 * v + 1], s.u[3 * v + 2]);
-    const Vec3 w = g.normal[v] * g.normal[v].dot(u);
+    const auto surface = static_cast<std::size_t>(mesh.surface_of(v));
+    const double mean = weight[surface] > 0.0 ? flux[surface] / weight[surface] : 0.0;
+    const Vec3 w = normal[v] * (normal[v].dot(u) - mean);
     for (int a = 0; a < 3; ++a) s.v[3 * v + a] = w[a];
   }
   return s;

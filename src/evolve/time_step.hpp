@@ -8,7 +8,9 @@
 //     v1 = V(x1, t + dt),   x2 = x0 + dt (v0 + v1) / 2,
 //
 // with V = u (the source's velocity) or, with normal_velocity, V = n (n . u)
-// (n the unit normal of the local parabolic fit at the node): the surface
+// (n the normal of a cubic fit over the node's two rings, third order,
+// two_ring_cubic_normals; the net flux it adds against the parabolic fits'
+// normals removed per surface): the surface
 // moves the same, since tangential motion only slides nodes along it, and
 // node placement is left to the remesher. After each stage the step is
 // checked for folds: a triangle whose normal turns by 90 degrees or more

@@ -79,7 +79,152 @@ Vec3 LocalFit::to_global(double u, double v, double w) const {
 }
 
 double fit_height(const LocalFit& f, double u, double v) {
-  return (f.a * u + f.b * v + f.d) * u + (f.c * v + f.e) * v;
+  return (f.a * u + f.b * v + f.d) * u + (f.c * v + f.e) * v +
+         ((f.c30 * u + f.c21 * v) * u + f.c12 * v * v) * u + f.c03 * v * v * v;
+}
+
+namespace {
+
+// First and second derivatives of the height.
+inline void height_slope(const LocalFit& f, double u, double v, double& wu, double& wv) {
+  wu = 2 * f.a * u + f.b * v + f.d + 3 * f.c30 * u * u + 2 * f.c21 * u * v + f.c12 * v * v;
+  wv = f.b * u + 2 * f.c * v + f.e + f.c21 * u * u + 2 * f.c12 * u * v + 3 * f.c03 * v * v;
+}
+inline void height_hessian(const LocalFit& f, double u, double v, double& wuu, double& wuv,
+                           double& wvv) {
+  wuu = 2 * f.a + 6 * f.c30 * u + 2 * f.c21 * v;
+  wuv = f.b + 2 * f.c21 * u + 2 * f.c12 * v;
+  wvv = 2 * f.c + 2 * f.c12 * u + 6 * f.c03 * v;
+}
+
+}  // namespace
+
+bool add_cubic_terms(LocalFit& f, const Vec3* pts, const Vec3* normals, int n) {
+  using Vec6 = Eigen::Matrix<double, 6, 1>;
+  using Mat6 = Eigen::Matrix<double, 6, 6>;
+  if (n <= 0 || !pts || !normals) return false;
+  double sum_d2 = 0;
+  for (int j = 0; j < n; ++j) sum_d2 += (pts[j] - f.origin).squaredNorm();
+  const double h = std::sqrt(sum_d2 / n);
+  if (!(h > 0) || !std::isfinite(h)) return false;
+  // Unknowns y = (d, e, c30 h^2, c21 h^2, c12 h^2, c03 h^2); equations in
+  // scaled coordinates U = u / h, V = v / h, all of order one: the height
+  // residual / h, and the two slope residuals of each neighbour's normal.
+  Mat6 M = Mat6::Zero();
+  Vec6 rhs = Vec6::Zero();
+  int slopes = 0;
+  for (int j = 0; j < n; ++j) {
+    const Vec3 l = f.to_local(pts[j]);
+    const double u = l.x(), v = l.y();
+    const double U = u / h, V = v / h;
+    const double quad = (f.a * u + f.b * v) * u + f.c * v * v;
+    Vec6 row;
+    row << U, V, U * U * U, U * U * V, U * V * V, V * V * V;
+    M.noalias() += row * row.transpose();
+    rhs.noalias() += ((l.z() - quad) / h) * row;
+    const double nu = normals[j].dot(f.t1), nv = normals[j].dot(f.t2), nn = normals[j].dot(f.n);
+    if (!(nn > 0.34)) continue;  // more than 70 degrees off: no slope equation
+    ++slopes;
+    const double su = -nu / nn - (2 * f.a * u + f.b * v), sv = -nv / nn - (f.b * u + 2 * f.c * v);
+    Vec6 ru, rv;
+    ru << 1, 0, 3 * U * U, 2 * U * V, V * V, 0;
+    rv << 0, 1, 0, U * U, 2 * U * V, 3 * V * V;
+    M.noalias() += ru * ru.transpose() + rv * rv.transpose();
+    rhs.noalias() += su * ru + sv * rv;
+  }
+  if (slopes < 3) return false;
+  const Vec6 diag = M.diagonal();
+  if (!(diag.minCoeff() > 0)) return false;
+  const Vec6 sc = diag.cwiseSqrt().cwiseInverse();
+  const Mat6 Ms = sc.asDiagonal() * M * sc.asDiagonal();
+  const Eigen::LDLT<Mat6> ldlt(Ms);
+  if (ldlt.info() != Eigen::Success || !ldlt.isPositive() || !(ldlt.rcond() >= 1e-6)) return false;
+  const Vec6 y = sc.cwiseProduct(ldlt.solve(sc.cwiseProduct(rhs)));
+  if (!y.allFinite()) return false;
+  // A correction, not a new surface: the refitted tangent plane may tilt by
+  // at most 0.1 rad, and the cubic part at the points may reach at most half
+  // of the quadratic part there. Beyond that the points and normals do not
+  // describe a smooth surface at this scale (fans, creases: the paraboloid
+  // is kept; measured on the fan-triangulated cube of remesh_repair_test).
+  if (std::abs(y(0)) > 0.1 || std::abs(y(1)) > 0.1) return false;
+  double cubic_max = 0, quad_max = 0;
+  for (int j = 0; j < n; ++j) {
+    const Vec3 l = f.to_local(pts[j]);
+    const double U = l.x() / h, V = l.y() / h;
+    cubic_max = std::max(cubic_max, std::abs(y(2) * U * U * U + y(3) * U * U * V +
+                                             y(4) * U * V * V + y(5) * V * V * V));
+    quad_max =
+        std::max(quad_max, std::abs((f.a * l.x() + f.b * l.y()) * l.x() + f.c * l.y() * l.y()) / h);
+  }
+  if (cubic_max > 0.5 * quad_max) return false;
+  const double h2 = h * h;
+  f.d = y(0);
+  f.e = y(1);
+  f.c30 = y(2) / h2;
+  f.c21 = y(3) / h2;
+  f.c12 = y(4) / h2;
+  f.c03 = y(5) / h2;
+  return true;
+}
+
+bool cubic_graph_normal(const LocalFit& f, const Vec3* pts, int n, Vec3& normal) {
+  constexpr int K = 9;
+  if (n < 12 || !pts) return false;
+  double sum_d2 = 0;
+  for (int j = 0; j < n; ++j) sum_d2 += (pts[j] - f.origin).squaredNorm();
+  const double h = std::sqrt(sum_d2 / n);
+  if (!(h > 0) || !std::isfinite(h)) return false;
+  // Normal equations in the scaled coordinates U = u / h, V = v / h (all
+  // entries of order one), equilibrated and solved by Cholesky by hand: a
+  // fixed-size 9 x 9 Eigen LDLT trips GCC 12's maybe-uninitialized.
+  double M[K][K] = {}, rhs[K] = {}, y[K], sc[K];
+  for (int j = 0; j < n; ++j) {
+    const Vec3 l = f.to_local(pts[j]);
+    const double U = l.x() / h, V = l.y() / h;
+    const double r[K] = {U, V, U * U, U * V, V * V, U * U * U, U * U * V, U * V * V, V * V * V};
+    for (int i = 0; i < K; ++i) {
+      rhs[i] += (l.z() / h) * r[i];
+      for (int k = 0; k < K; ++k) M[i][k] += r[i] * r[k];
+    }
+  }
+  for (int i = 0; i < K; ++i) {
+    if (!(M[i][i] > 0) || !std::isfinite(M[i][i])) return false;
+    sc[i] = 1 / std::sqrt(M[i][i]);
+  }
+  for (int i = 0; i < K; ++i) {
+    rhs[i] *= sc[i];
+    for (int k = 0; k < K; ++k) M[i][k] *= sc[i] * sc[k];
+  }
+  double pmin = std::numeric_limits<double>::infinity(), pmax = 0;
+  for (int j = 0; j < K; ++j) {  // lower Cholesky factor in place
+    double d = M[j][j];
+    for (int k = 0; k < j; ++k) d -= M[j][k] * M[j][k];
+    if (!(d > 0)) return false;
+    pmin = std::min(pmin, d);
+    pmax = std::max(pmax, d);
+    M[j][j] = std::sqrt(d);
+    for (int i = j + 1; i < K; ++i) {
+      double s = M[i][j];
+      for (int k = 0; k < j; ++k) s -= M[i][k] * M[j][k];
+      M[i][j] = s / M[j][j];
+    }
+  }
+  if (!(pmin >= 1e-8 * pmax)) return false;
+  for (int i = 0; i < K; ++i) {
+    double s = rhs[i];
+    for (int k = 0; k < i; ++k) s -= M[i][k] * y[k];
+    y[i] = s / M[i][i];
+  }
+  for (int i = K - 1; i >= 0; --i) {
+    double s = y[i];
+    for (int k = i + 1; k < K; ++k) s -= M[k][i] * y[k];
+    y[i] = s / M[i][i];
+  }
+  const double d = y[0] * sc[0], e = y[1] * sc[1];  // slopes (dimensionless)
+  if (!std::isfinite(d) || !std::isfinite(e) || std::abs(d) > 0.1 || std::abs(e) > 0.1)
+    return false;
+  normal = (f.n - d * f.t1 - e * f.t2).normalized();
+  return true;
 }
 
 Vec3 fit_point(const LocalFit& f, double u, double v) {
@@ -94,8 +239,9 @@ SurfaceCurvature fit_curvature(const LocalFit& f, double u, double v) {
   // II x = k I x. With I = L L^T this is the symmetric problem
   // (L^-1 II L^-T) y = k y, x = L^-T y. At a converged node wu, wv ~ 0 and
   // this reduces to the eigenvalues of -[[2a, b], [b, 2c]].
-  const double wu = 2 * f.a * u + f.b * v + f.d;
-  const double wv = f.b * u + 2 * f.c * v + f.e;
+  double wu, wv, wuu, wuv, wvv;
+  height_slope(f, u, v, wu, wv);
+  height_hessian(f, u, v, wuu, wuv, wvv);
   const double W = std::sqrt(1 + wu * wu + wv * wv);
 
   SurfaceCurvature s;
@@ -104,7 +250,7 @@ SurfaceCurvature fit_curvature(const LocalFit& f, double u, double v) {
   const Vec3 rv = f.t2 + wv * f.n;
 
   Mat2 second;
-  second << -2 * f.a / W, -f.b / W, -f.b / W, -2 * f.c / W;
+  second << -wuu / W, -wuv / W, -wuv / W, -wvv / W;
   const double l11 = std::sqrt(1 + wu * wu);
   const double l21 = wu * wv / l11;
   const double l22 = std::sqrt(1 + wv * wv - l21 * l21);  // = W / l11 > 0
@@ -292,12 +438,13 @@ Projection project_onto_fit(const LocalFit& f, const Vec3& p, const ProjectOptio
   while (!converged && it < options.max_iterations && std::isfinite(u) && std::isfinite(v)) {
     ++it;
     const double dw = height(u, v) - q.z();
-    const double wu = 2 * f.a * u + f.b * v + f.d;
-    const double wv = f.b * u + 2 * f.c * v + f.e;
+    double wu, wv, wuu, wuv, wvv;
+    height_slope(f, u, v, wu, wv);
+    height_hessian(f, u, v, wuu, wuv, wvv);
     const Vec2 g(u - q.x() + dw * wu, v - q.y() + dw * wv);
     Mat2 H;
-    H << 1 + wu * wu + dw * 2 * f.a, wu * wv + dw * f.b,  //
-        wu * wv + dw * f.b, 1 + wv * wv + dw * 2 * f.c;
+    H << 1 + wu * wu + dw * wuu, wu * wv + dw * wuv,  //
+        wu * wv + dw * wuv, 1 + wv * wv + dw * wvv;
     const double det = H(0, 0) * H(1, 1) - H(0, 1) * H(1, 0);
     // Not a minimum (beyond a focal point): fall back.
     if (!(H(0, 0) > 0) || !(det > 0)) break;
@@ -339,8 +486,8 @@ Projection project_onto_fit(const LocalFit& f, const Vec3& p, const ProjectOptio
   out.u = u;
   out.v = v;
   out.point = fit_point(f, u, v);
-  const double wu = 2 * f.a * u + f.b * v + f.d;
-  const double wv = f.b * u + 2 * f.c * v + f.e;
+  double wu, wv;
+  height_slope(f, u, v, wu, wv);
   out.normal = (f.n - wu * f.t1 - wv * f.t2).normalized();
   return out;
 }

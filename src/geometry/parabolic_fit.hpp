@@ -73,6 +73,9 @@ struct LocalFit {
   Eigen::Vector3d t2 = Eigen::Vector3d::UnitY();
   Eigen::Vector3d n = Eigen::Vector3d::UnitZ();
   double a = 0, b = 0, c = 0, d = 0, e = 0;
+  /// Cubic terms c30 u^3 + c21 u^2 v + c12 u v^2 + c03 v^3 (add_cubic_terms;
+  /// 0 for a plain paraboloid). They do not change the curvature at the node.
+  double c30 = 0, c21 = 0, c12 = 0, c03 = 0;
 
   /// Local coordinates (u, v, w) of a global point.
   Eigen::Vector3d to_local(const Eigen::Vector3d& p) const;
@@ -119,6 +122,32 @@ struct FitResult : SurfaceCurvature {
 FitResult fit_paraboloid(const Eigen::Vector3d& x0, const Eigen::Vector3d* pts, int n,
                          const Eigen::Vector3d& normal_guess, const FitOptions& options = {},
                          const double* weights = nullptr);
+
+/// \brief Adds the cubic terms to a converged fit from the neighbours' heights
+///        and fitted normals (a cubic Hermite correction; docs/geometry.md,
+///        "Cubic terms"): c30..c03 and the slopes d, e by least squares over
+///        the heights z_j - (a u^2 + b u v + c v^2) and the slopes of the
+///        neighbours' normals, with a, b, c (the curvature at the node) kept.
+/// \param pts, normals n neighbouring points (those of the fit) and their
+///        unit normals. Returns false, the fit unchanged, if they do not
+///        determine the six coefficients (rcond < 1e-6, or fewer than 3
+///        points with a normal within 70 degrees of the fit's).
+bool add_cubic_terms(LocalFit& fit, const Eigen::Vector3d* pts, const Eigen::Vector3d* normals,
+                     int n);
+
+/// \brief Normal at the node of a third-order graph: w = d u + e v + a u^2 +
+///        b u v + c v^2 + c30 u^3 + c21 u^2 v + c12 u v^2 + c03 v^3 fitted by
+///        unweighted least squares to n points in the frame of `fit` (a
+///        converged fit at the node, which is the origin; the fit itself is
+///        not changed). For the first and second rings (docs/geometry.md,
+///        "Cubic two-ring normal"): the slope error is third order in the
+///        spacing where the paraboloid's is second (its cubic aliasing).
+/// Returns false, `normal` unchanged, if the points do not determine the
+/// nine coefficients (fewer than 12, or a pivot below 1e-8 of the largest
+/// in the equilibrated normal equations) or the tangent plane tilts by more
+/// than 0.1 rad from the fit's.
+bool cubic_graph_normal(const LocalFit& fit, const Eigen::Vector3d* pts, int n,
+                        Eigen::Vector3d& normal);
 
 /// Height w(u, v) of the fitted surface over its tangent plane (local coordinates).
 double fit_height(const LocalFit& fit, double u, double v);

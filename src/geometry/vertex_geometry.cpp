@@ -2,7 +2,8 @@
 #include "geometry/vertex_geometry.hpp"
 
 #include <algorithm>
-#include <exception>
+
+#include "core/parallel.hpp"
 
 namespace asmesh {
 
@@ -82,6 +83,78 @@ FitResult fit_vertex(const SurfaceMesh& mesh, index_t v, const GeometryOptions& 
   return one;
 }
 
+void add_cubic_terms(const SurfaceMesh& mesh, VertexGeometry& g, bool set_normal) {
+  const index_t n = mesh.vertex_slots();
+  // The neighbours' normals are read from g; updated ones go to a copy.
+  std::vector<Vec3> normal(g.normal);
+  ParallelErrors errors;
+#pragma omp parallel
+  {
+    std::vector<index_t> ids;
+    std::vector<Vec3> pts, nrm;
+#pragma omp for schedule(static)
+    for (index_t v = 0; v < n; ++v) {
+      errors.run([&] {
+        if (mesh.vertex_deleted(v) || g.status[v] != FitStatus::kOk) return;
+        // The points of the fit (one ring, or two), with their normals.
+        ids.clear();
+        mesh.for_each_outgoing(v, [&](index_t h) { ids.push_back(mesh.to(h)); });
+        if (g.rings[v] == 2) {
+          const std::size_t n1 = ids.size();
+          for (std::size_t i = 0; i < n1; ++i)
+            mesh.for_each_outgoing(ids[i], [&](index_t h) {
+              const index_t w = mesh.to(h);
+              if (w != v && std::find(ids.begin(), ids.end(), w) == ids.end()) ids.push_back(w);
+            });
+        }
+        pts.clear();
+        nrm.clear();
+        for (index_t w : ids) {
+          pts.push_back(mesh.position(w));
+          nrm.push_back(g.normal[w]);
+        }
+        if (add_cubic_terms(g.fit[v], pts.data(), nrm.data(), static_cast<int>(pts.size())) &&
+            set_normal) {
+          const LocalFit& f = g.fit[v];
+          normal[v] = (f.n - f.d * f.t1 - f.e * f.t2).normalized();
+        }
+      });
+    }
+  }
+  errors.rethrow();
+  if (set_normal) g.normal = std::move(normal);
+}
+
+std::vector<Vec3> two_ring_cubic_normals(const SurfaceMesh& mesh, const VertexGeometry& g) {
+  const index_t n = mesh.vertex_slots();
+  std::vector<Vec3> normal(g.normal);
+  ParallelErrors errors;
+#pragma omp parallel
+  {
+    std::vector<index_t> ids;
+    std::vector<Vec3> pts;
+#pragma omp for schedule(static)
+    for (index_t v = 0; v < n; ++v) {
+      errors.run([&] {
+        if (mesh.vertex_deleted(v) || g.status[v] != FitStatus::kOk) return;
+        ids.clear();
+        mesh.for_each_outgoing(v, [&](index_t h) { ids.push_back(mesh.to(h)); });
+        const std::size_t n1 = ids.size();
+        for (std::size_t i = 0; i < n1; ++i)
+          mesh.for_each_outgoing(ids[i], [&](index_t h) {
+            const index_t w = mesh.to(h);
+            if (w != v && std::find(ids.begin(), ids.end(), w) == ids.end()) ids.push_back(w);
+          });
+        pts.clear();
+        for (index_t w : ids) pts.push_back(mesh.position(w));
+        cubic_graph_normal(g.fit[v], pts.data(), static_cast<int>(pts.size()), normal[v]);
+      });
+    }
+  }
+  errors.rethrow();
+  return normal;
+}
+
 VertexGeometry compute_vertex_geometry(const SurfaceMesh& mesh, const GeometryOptions& options) {
   const index_t n = mesh.vertex_slots();
   VertexGeometry g;
@@ -96,22 +169,19 @@ VertexGeometry compute_vertex_geometry(const SurfaceMesh& mesh, const GeometryOp
   g.rings.resize(n);
   g.iterations.resize(n);
 
-  // No exception may leave an OpenMP region; the only possible one here is
-  // bad_alloc from a workspace, carried out and rethrown.
-  std::exception_ptr error;
+  // No exception may leave an OpenMP region (core/parallel.hpp); the only
+  // possible one here is bad_alloc from a workspace, carried out and rethrown.
+  ParallelErrors errors;
 #pragma omp parallel
   {
     FitWorkspace work;
-    try {
+    errors.run([&] {
       work.ids.reserve(64);
       work.points.reserve(64);
-    } catch (...) {
-#pragma omp critical(asmesh_vertex_geometry_error)
-      if (!error) error = std::current_exception();
-    }
+    });
 #pragma omp for schedule(static)
     for (index_t v = 0; v < n; ++v) {
-      try {
+      errors.run([&] {
         int rings = 0;
         const FitResult r = fit_vertex(mesh, v, options, work, &rings);
         g.normal[v] = r.normal;
@@ -124,13 +194,11 @@ VertexGeometry compute_vertex_geometry(const SurfaceMesh& mesh, const GeometryOp
         g.ok[v] = r.ok() ? 1 : 0;
         g.rings[v] = static_cast<std::uint8_t>(rings);
         g.iterations[v] = static_cast<std::uint8_t>(std::min(r.iterations, 255));
-      } catch (...) {
-#pragma omp critical(asmesh_vertex_geometry_error)
-        if (!error) error = std::current_exception();
-      }
+      });
     }
   }
-  if (error) std::rethrow_exception(error);
+  errors.rethrow();
+  if (options.cubic) add_cubic_terms(mesh, g, options.cubic_normal);
   return g;
 }
 

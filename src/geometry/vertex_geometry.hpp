@@ -31,7 +31,26 @@ struct GeometryOptions {
   /// Fit every node from its first and second rings (default: one ring,
   /// second ring only where needed; see the header comment).
   bool always_two_rings = false;
+  /// Add the cubic terms of add_cubic_terms to every converged fit, from the
+  /// neighbours' fitted normals (a second pass over the nodes). The normal
+  /// and curvatures at each node are unchanged; the local surface between
+  /// nodes (fit_height, project_onto_fit) follows a varying curvature
+  /// (docs/geometry.md, "Cubic terms"). Off by default: on a sphere (no
+  /// cubic part) the terms only pick up noise and the projection error at
+  /// edge midpoints grows 1.5x; with_cubic_terms() turns it on.
+  bool cubic = false;
+  /// Also replace each node's normal by that of its cubic surface at the
+  /// node (third order; default off: the normals stay the paraboloid's, so
+  /// normals and curvatures do not depend on `cubic`). Measured effect on
+  /// normal-velocity stepping: docs/remesher.md, "Tip blunting".
+  bool cubic_normal = false;
 };
+
+/// `options` with the cubic terms on (GeometryOptions::cubic).
+inline GeometryOptions with_cubic_terms(GeometryOptions options) {
+  options.cubic = true;
+  return options;
+}
 
 /// Per-vertex results, indexed by vertex slot (size mesh.vertex_slots());
 /// deleted slots hold placeholders with ok = 0 and status kInvalidInput.
@@ -65,6 +84,18 @@ struct FitWorkspace {
 /// \param rings_used set to 1 or 2 (0 if the vertex is deleted).
 FitResult fit_vertex(const SurfaceMesh& mesh, index_t v, const GeometryOptions& options,
                      FitWorkspace& work, int* rings_used = nullptr);
+
+/// \brief Adds the cubic terms (add_cubic_terms) to every kOk fit of g, from
+///        the fit's points and their normals in g. OpenMP parallel.
+/// With set_normal, each such node's normal becomes its cubic surface's.
+void add_cubic_terms(const SurfaceMesh& mesh, VertexGeometry& g, bool set_normal = false);
+
+/// \brief The normals that move the nodes with the normal velocity
+///        n (n . u) (src/evolve): at every kOk node the cubic_graph_normal of
+///        its first and second rings in the frame of g.fit, g.normal where
+///        that is refused (or the fit is not kOk). OpenMP parallel, the same
+///        result for any thread count. docs/evolve.md, "Normal velocity".
+std::vector<Vec3> two_ring_cubic_normals(const SurfaceMesh& mesh, const VertexGeometry& g);
 
 /// \brief Fits every vertex; OpenMP parallel over vertices, each independent,
 ///        so the result does not depend on the number of threads.

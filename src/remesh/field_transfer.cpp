@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "asmesh/asmesh.h"
+#include "core/parallel.hpp"
 #include "remesh/length_scale.hpp"
 
 namespace asmesh {
@@ -28,9 +29,13 @@ void transfer_fields(const FrozenSurface& frozen, const SurfaceMesh& input, Surf
   if (mesh.fields().empty()) return;
   const index_t n = mesh.vertex_slots();
   std::vector<SurfaceLocation> loc(static_cast<std::size_t>(n));
+  ParallelErrors errors;  // no exception may leave the region (core/parallel.hpp)
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
   for (index_t v = 0; v < n; ++v)
-    if (!mesh.vertex_deleted(v)) loc[v] = frozen.locate(mesh.position(v), state.hint[v]);
+    errors.run([&] {
+      if (!mesh.vertex_deleted(v)) loc[v] = frozen.locate(mesh.position(v), state.hint[v]);
+    });
+  errors.rethrow();
   const std::vector<double> area = node_areas(mesh);
   const std::vector<double> in_area = node_areas(input);
   for (std::size_t i = 0; i < mesh.fields().size(); ++i) {

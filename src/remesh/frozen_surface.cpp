@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/error.hpp"
 
@@ -26,6 +27,10 @@ Vec3 barycentric(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
 }  // namespace
 
 FrozenSurface::FrozenSurface(const SurfaceMesh& mesh, const GeometryOptions& options)
+    // The fits carry the cubic terms (geometry/vertex_geometry.hpp,
+    // GeometryOptions::cubic): relaxed and added nodes land between the input's
+    // nodes, where a paraboloid misses a varying curvature and repeated
+    // restructuring blunts tips (docs/remesher.md, "Tip blunting").
     : mesh_(mesh), geo_(compute_vertex_geometry(mesh_, options)) {
   const index_t n = mesh_.vertex_slots();
   kappa_.resize(n);
@@ -60,9 +65,16 @@ void FrozenSurface::best_face_around(index_t v, const Vec3& p, SurfaceLocation& 
 SurfaceLocation FrozenSurface::locate(const Vec3& p, index_t hint) const {
   index_t v = (hint >= 0 && hint < size() && !mesh_.vertex_deleted(hint)) ? hint : 0;
   while (mesh_.vertex_deleted(v)) ++v;
+  SurfaceLocation loc;
+  if (!p.allFinite()) {
+    // No point to look for (a caller's step went non-finite): the hint
+    // vertex itself, so that every query still names a frozen triangle.
+    at_vertex(v, loc);
+    return loc;
+  }
   double best = (mesh_.position(v) - p).squaredNorm();
   // Greedy descent of the distance; each step strictly decreases it, so it
-  // ends (the cap only guards against NaN input).
+  // ends (the cap only guards against rounding).
   for (index_t step = 0; step < size(); ++step) {
     index_t next = v;
     mesh_.for_each_outgoing(v, [&](index_t h) {
@@ -76,9 +88,8 @@ SurfaceLocation FrozenSurface::locate(const Vec3& p, index_t hint) const {
     if (next == v) break;
     v = next;
   }
-  SurfaceLocation loc;
   loc.vertex = v;
-  double score = -1e300;
+  double score = -std::numeric_limits<double>::infinity();
   best_face_around(v, p, loc, score);
   if (score < -kOutside) {
     // p projects well outside the star of its nearest vertex (non-Delaunay
@@ -87,6 +98,12 @@ SurfaceLocation FrozenSurface::locate(const Vec3& p, index_t hint) const {
     // and every face plane tilts away: the clamp below handles that.)
     mesh_.for_each_outgoing(v, [&](index_t h) { best_face_around(mesh_.to(h), p, loc, score); });
   }
+  if (loc.face == kInvalid) {
+    // No face scored (coordinates so large that the barycentric weights
+    // overflowed): the nearest vertex itself.
+    at_vertex(v, loc);
+    return loc;
+  }
   // Clamp to the triangle (points slightly outside get its nearest edge).
   Vec3 b = loc.bary.cwiseMax(0.0);
   const double s = b.sum();
@@ -94,19 +111,60 @@ SurfaceLocation FrozenSurface::locate(const Vec3& p, index_t hint) const {
   return loc;
 }
 
+void FrozenSurface::at_vertex(index_t v, SurfaceLocation& loc) const {
+  const index_t h = mesh_.outgoing(v);
+  loc.vertex = v;
+  loc.face = SurfaceMesh::face_of(h);
+  loc.bary = Vec3::Zero();
+  for (int k = 0; k < 3; ++k)
+    if (mesh_.corner(loc.face, k) == v) loc.bary[k] = 1;
+}
+
+Vec3 FrozenSurface::blend(const Vec3& p, const SurfaceLocation& loc, Vec3* normal) const {
+  // Each fit's projection is trusted only near the triangle: a paraboloid
+  // fitted on a coarse or distorted star can be steep, and its closest (or
+  // vertical) point to p then lies far from the frozen surface; blending it
+  // in throws the node off the surface (measured on fuzzed inputs: nodes
+  // 1e14 away after a few passes). So the offset of each projection from the
+  // point of the frozen triangle under p is held to the triangle's longest
+  // edge (continuously: a longer offset is shortened to that length). The
+  // bound is never reached on ordinary meshes, where the fits and the
+  // triangle agree to the chordal error.
+  const index_t f = loc.face;
+  Vec3 c[3];
+  for (int k = 0; k < 3; ++k) c[k] = mesh_.position(mesh_.corner(f, k));
+  const Vec3 flat = loc.bary[0] * c[0] + loc.bary[1] * c[1] + loc.bary[2] * c[2];
+  const double reach2 = std::max(
+      {(c[1] - c[0]).squaredNorm(), (c[2] - c[1]).squaredNorm(), (c[0] - c[2]).squaredNorm()});
+  Vec3 q = Vec3::Zero(), n = Vec3::Zero();
+  for (int k = 0; k < 3; ++k) {
+    if (!(loc.bary[k] != 0)) continue;
+    const index_t v = mesh_.corner(f, k);
+    const Projection pr = project_onto_fit(geo_.fit[v], p);
+    Vec3 point = pr.point;
+    const double d2 = (point - flat).squaredNorm();
+    if (!(d2 <= reach2))  // far (or not finite): shortened towards the triangle
+      point = d2 < std::numeric_limits<double>::infinity()
+                  ? Vec3(flat + (point - flat) * std::sqrt(reach2 / d2))
+                  : flat;
+    q += loc.bary[k] * point;
+    n += loc.bary[k] * (pr.normal.allFinite() ? pr.normal : mesh_.face_area_vector(f).normalized());
+  }
+  *normal = n;
+  return q;
+}
+
 SurfacePoint FrozenSurface::project(const Vec3& p, index_t hint) const {
   SurfacePoint out;
   SurfaceLocation loc = locate(p, hint);
+  // A non-finite p has no projection: the location found is the hint
+  // vertex, and the surface point is that vertex.
+  const Vec3 x = p.allFinite() ? p : mesh_.position(loc.vertex);
   // Two rounds: the second locates the blended point itself, so the weights
   // belong to the triangle under the surface point rather than under p.
   for (int round = 0; round < 2; ++round) {
-    Vec3 q = Vec3::Zero(), n = Vec3::Zero();
-    for (int k = 0; k < 3; ++k) {
-      const index_t v = mesh_.corner(loc.face, k);
-      const Projection pr = project_onto_fit(geo_.fit[v], p);
-      q += loc.bary[k] * pr.point;
-      n += loc.bary[k] * pr.normal;
-    }
+    Vec3 n;
+    const Vec3 q = blend(x, loc, &n);
     out.point = q;
     out.normal = n.normalized();
     if (round == 0) {

@@ -60,9 +60,16 @@ class FrozenSurface {
   /// Greedy walk from `hint` to the frozen vertex nearest p, then the incident
   /// triangle (or, if p falls outside all of them, one of the next ring) whose
   /// plane holds p's projection with the best barycentric coordinates.
+  /// Always names a frozen triangle: where no triangle scores (p not finite,
+  /// or so large that the weights overflow) the location is the nearest
+  /// vertex found (the hint for non-finite p) itself, weight 1 at its corner.
   SurfaceLocation locate(const Vec3& p, index_t hint) const;
 
-  /// The point of the smooth surface near p (see the header comment).
+  /// The point of the smooth surface near p (see the header comment). A fit
+  /// whose projection lies farther from the frozen triangle than its longest
+  /// edge (a steep fit on a coarse star) contributes the triangle's own
+  /// point instead, so the result is always within an edge of the frozen
+  /// mesh; a non-finite p gives the hint vertex's surface point.
   SurfacePoint project(const Vec3& p, index_t hint) const;
 
   /// Barycentric interpolation of component c of a frozen vertex field
@@ -72,6 +79,11 @@ class FrozenSurface {
 
  private:
   void best_face_around(index_t v, const Vec3& p, SurfaceLocation& best, double& score) const;
+  /// loc = vertex v (weight 1 at its corner of one of its triangles).
+  void at_vertex(index_t v, SurfaceLocation& loc) const;
+  /// The blend of the corners' fit projections of p at `loc` (weights
+  /// loc.bary), with the blended (unnormalised) normal in *normal.
+  Vec3 blend(const Vec3& p, const SurfaceLocation& loc, Vec3* normal) const;
 
   SurfaceMesh mesh_;
   VertexGeometry geo_;

@@ -5,6 +5,7 @@
 #include <nanoflann.hpp>
 
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 #include "remesh/node_state.hpp"
 
 namespace asmesh {
@@ -66,6 +67,7 @@ LengthScale compute_length_scale(const FrozenSurface& frozen, const LengthScaleO
   out.L1.assign(n, inf);
   out.L2.assign(n, inf);
   out.gap.assign(n, inf);
+  out.gap_weight.assign(n, 0.0);
   out.rho0.assign(n, 0.0);
 
   // One kd-tree per surface, for the gap h of eq. (7).
@@ -81,45 +83,62 @@ LengthScale compute_length_scale(const FrozenSurface& frozen, const LengthScaleO
       trees.emplace_back(new SurfaceTree(3, clouds[s], nanoflann::KDTreeSingleIndexAdaptorParams(16)));
   }
 
+  ParallelErrors errors;  // no exception may leave the region (core/parallel.hpp)
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
-  for (index_t v = 0; v < n; ++v) {
-    if (mesh.vertex_deleted(v)) continue;
+  for (index_t v = 0; v < n; ++v) errors.run([&] {
+    if (mesh.vertex_deleted(v)) return;
     const double L1 = curvature_length(geo.kmin[v], geo.kmax[v]);  // eq. (6)
+    // The other length scales of eq. (5): L0, L1 and the user's.
     double L = std::min(L0[mesh.surface_of(v)], L1);
+    if (opt.user_L && !opt.user_L->empty()) {
+      const double u = (*opt.user_L)[v];
+      if (u > 0) L = std::min(L, u);
+    }
     out.L1[v] = L1;
     if (gap) {
+      // eq. (7)-(8) against every other surface, each entering with its
+      // facing weight (gap_length); the smallest result counts.
       const Vec3& x = mesh.position(v);
-      double h = inf, L1p = inf;
+      const Vec3& nx = geo.normal[v];
+      // The surface that sets L (the smallest result; if none is below L,
+      // the nearest) is the one whose L2 and weight are reported.
+      double best = L, best_h = inf;
       for (index_t s = 0; s < ns; ++s) {
         if (s == mesh.surface_of(v)) continue;
         std::size_t idx = 0;
         double d2 = 0;
         trees[s]->knnSearch(x.data(), 1, &idx, &d2);
         const index_t w = clouds[s].ids[idx];
-        // Refine to the closest point of w's fit; L1' there (eq. 8).
+        // Refine to the closest point of w's fit; L1' there (eq. 8). If the
+        // fit's point is farther than the node w itself (a fallback
+        // projection), the node stands for the closest point.
         const Projection pr = project_onto_fit(geo.fit[w], x);
-        const double d = std::min((pr.point - x).norm(), std::sqrt(d2));
-        if (d < h) {
-          h = d;
-          const SurfaceCurvature c = fit_curvature(geo.fit[w], pr.u, pr.v);
-          L1p = curvature_length(c.kmin, c.kmax);
+        const double dp = (pr.point - x).norm(), dn = std::sqrt(d2);
+        const bool on_fit = dp <= dn;
+        const Vec3 q = on_fit ? pr.point : mesh.position(w);
+        const Vec3 nq = on_fit ? pr.normal : geo.normal[w];
+        const double h = on_fit ? dp : dn;
+        const SurfaceCurvature c = fit_curvature(geo.fit[w], pr.u, pr.v);
+        const double L1p = curvature_length(c.kmin, c.kmax);
+        const double inv_LR =
+            (std::isfinite(L1) ? 1.0 / L1 : 0.0) + (std::isfinite(L1p) ? 1.0 / L1p : 0.0);
+        const double L2 = inv_LR > 0 ? opt.c2 * std::sqrt(h / inv_LR) : inf;  // eq. (7), (8)
+        const double wgt = facing_weight(nx, x, nq, q);
+        const double Lg = gap_length(L, L2, wgt);
+        out.gap[v] = std::min(out.gap[v], h);
+        if (Lg < best || (Lg == best && h < best_h)) {
+          best = Lg;
+          best_h = h;
+          out.L2[v] = L2;
+          out.gap_weight[v] = wgt;
         }
       }
-      out.gap[v] = h;
-      const double inv_LR = (std::isfinite(L1) ? 1.0 / L1 : 0.0) + (std::isfinite(L1p) ? 1.0 / L1p : 0.0);
-      if (inv_LR > 0 && std::isfinite(h)) {
-        const double L2 = opt.c2 * std::sqrt(h / inv_LR);  // eq. (7), L_R from eq. (8)
-        out.L2[v] = L2;
-        L = std::min(L, L2);
-      }
-    }
-    if (opt.user_L && !opt.user_L->empty()) {
-      const double u = (*opt.user_L)[v];
-      if (u > 0) L = std::min(L, u);
+      L = best;
     }
     out.L[v] = L;
     out.rho0[v] = kC0 / (opt.alpha * opt.alpha * L * L);  // eq. (14)
-  }
+  });
+  errors.rethrow();
   return out;
 }
 

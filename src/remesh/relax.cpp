@@ -4,18 +4,22 @@
 #include <cmath>
 #include <cstdint>
 
+#include "core/parallel.hpp"
+
 namespace asmesh {
 
 void project_all(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeState& state) {
   const index_t n = mesh.vertex_slots();
   state.resize(n);
+  ParallelErrors errors;  // no exception may leave a region (core/parallel.hpp)
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
-  for (index_t v = 0; v < n; ++v) {
-    if (mesh.vertex_deleted(v)) continue;
+  for (index_t v = 0; v < n; ++v) errors.run([&] {
+    if (mesh.vertex_deleted(v)) return;
     const SurfacePoint s = frozen.project(mesh.position(v), state.hint[v]);
     mesh.set_position(v, s.point);
     state.sample(v, s);
-  }
+  });
+  errors.rethrow();
 }
 
 Vec3 node_velocity(const SurfaceMesh& mesh, const NodeState& state, const Targets& t, index_t v,
@@ -78,20 +82,22 @@ RelaxResult relax_global(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeSta
   std::vector<StepScale> len(n);
   std::vector<std::uint8_t> revert(n, 0), was_held(n, 0);
   std::vector<double> fold0(n);
+  ParallelErrors errors;  // no exception may leave a region (core/parallel.hpp)
   for (;;) {
     compute_targets(mesh, state.rho0, targets);
     double vmax = 0;
     long held = 0;
 #pragma omp parallel for schedule(static) reduction(max : vmax) reduction(+ : held) if (n > kParallelMin)
-    for (index_t v = 0; v < n; ++v) {
-      if (mesh.vertex_deleted(v)) continue;
+    for (index_t v = 0; v < n; ++v) errors.run([&] {
+      if (mesh.vertex_deleted(v)) return;
       v1[v] = node_velocity(mesh, state, targets, v, &len[v]);
       fold0[v] = fold_measure(mesh, state, v);
       if (was_held[v])
         ++held;
       else
         vmax = std::max(vmax, v1[v].norm());
-    }
+    });
+    errors.rethrow();
     r.max_speed = vmax;
     r.held = held;
     r.converged = vmax < opt.epsilon;  // eq. (11), over the nodes free to move
@@ -99,44 +105,50 @@ RelaxResult relax_global(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeSta
     ++r.iterations;
     // Heun: predictor, projection, corrector, projection.
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
-    for (index_t v = 0; v < n; ++v) {
-      if (mesh.vertex_deleted(v)) continue;
+    for (index_t v = 0; v < n; ++v) errors.run([&] {
+      if (mesh.vertex_deleted(v)) return;
       x0[v] = mesh.position(v);
       const SurfacePoint s = frozen.project(x0[v] + len[v].move(opt.step, v1[v]), state.hint[v]);
       mesh.set_position(v, s.point);
       state.sample(v, s);
-    }
+    });
+    errors.rethrow();
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
-    for (index_t v = 0; v < n; ++v) {
-      if (mesh.vertex_deleted(v)) continue;
+    for (index_t v = 0; v < n; ++v) errors.run([&] {
+      if (mesh.vertex_deleted(v)) return;
       // Corrector velocity at the predicted positions (targets of the step start).
       v1[v] = 0.5 * (v1[v] + node_velocity(mesh, state, targets, v));
-    }
+    });
+    errors.rethrow();
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
-    for (index_t v = 0; v < n; ++v) {
-      if (mesh.vertex_deleted(v)) continue;
+    for (index_t v = 0; v < n; ++v) errors.run([&] {
+      if (mesh.vertex_deleted(v)) return;
       const SurfacePoint s = frozen.project(x0[v] + len[v].move(opt.step, v1[v]), state.hint[v]);
       mesh.set_position(v, s.point);
       state.sample(v, s);
-    }
+    });
+    errors.rethrow();
     // Fold guard: nodes whose star folded go back to the step's start (two
     // phases, so the outcome does not depend on the thread schedule).
     std::fill(was_held.begin(), was_held.end(), 0);
     for (int round = 0; round < 3; ++round) {
       long reverted = 0;
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
-      for (index_t v = 0; v < n; ++v)
+      for (index_t v = 0; v < n; ++v) errors.run([&] {
         revert[v] = !mesh.vertex_deleted(v) && (mesh.position(v) - x0[v]).squaredNorm() > 0 &&
                     step_folds(mesh, state, v, fold0[v]);
+      });
+      errors.rethrow();
 #pragma omp parallel for schedule(static) reduction(+ : reverted) if (n > kParallelMin)
-      for (index_t v = 0; v < n; ++v)
-        if (revert[v]) {
-          const SurfacePoint s = frozen.project(x0[v], state.hint[v]);
-          mesh.set_position(v, s.point);
-          state.sample(v, s);
-          was_held[v] = 1;
-          ++reverted;
-        }
+      for (index_t v = 0; v < n; ++v) errors.run([&] {
+        if (!revert[v]) return;
+        const SurfacePoint s = frozen.project(x0[v], state.hint[v]);
+        mesh.set_position(v, s.point);
+        state.sample(v, s);
+        was_held[v] = 1;
+        ++reverted;
+      });
+      errors.rethrow();
       if (reverted == 0) break;
     }
   }
@@ -148,6 +160,7 @@ RelaxResult relax_active(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeSta
                          ActiveRelaxScratch& s, long* node_steps) {
   RelaxResult r;
   std::vector<std::uint32_t>& stamp = s.eval_stamp;
+  ParallelErrors errors;  // no exception may leave a region (core/parallel.hpp)
   for (;;) {
     const std::size_t slots = static_cast<std::size_t>(mesh.vertex_slots());
     if (s.speed.size() < slots) {
@@ -170,12 +183,13 @@ RelaxResult relax_active(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeSta
     const std::uint32_t round = s.round;
     const index_t ne = static_cast<index_t>(s.eval.size());
 #pragma omp parallel for schedule(static) if (ne > kParallelMin)
-    for (index_t i = 0; i < ne; ++i) {
+    for (index_t i = 0; i < ne; ++i) errors.run([&] {
       const index_t v = s.eval[i];
       s.v1[v] = node_velocity(mesh, state, targets, v, &s.len[v]);
       s.speed[v] = s.v1[v].norm();
       stamp[v] = round;
-    }
+    });
+    errors.rethrow();
     s.fast.clear();
     double vmax = 0;
     const double settle = kSettle * opt.epsilon;
@@ -223,7 +237,7 @@ RelaxResult relax_active(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeSta
     {
       // Velocities of the neighbours not evaluated above; fold measures at the step start.
 #pragma omp for schedule(static)
-      for (index_t i = 0; i < nm; ++i) {
+      for (index_t i = 0; i < nm; ++i) errors.run([&] {
         const index_t v = s.moving[i];
         if (stamp[v] != round) {
           s.v1[v] = node_velocity(mesh, state, targets, v, &s.len[v]);
@@ -231,31 +245,32 @@ RelaxResult relax_active(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeSta
         }
         s.fold0[v] = fold_measure(mesh, state, v);
         s.x0[v] = mesh.position(v);
-      }
+      });
       // Heun: predictor, projection, corrector, projection.
 #pragma omp for schedule(static)
-      for (index_t i = 0; i < nm; ++i) {
+      for (index_t i = 0; i < nm; ++i) errors.run([&] {
         const index_t v = s.moving[i];
         const SurfacePoint p =
             frozen.project(s.x0[v] + s.len[v].move(opt.step, s.v1[v]), state.hint[v]);
         mesh.set_position(v, p.point);
         state.sample(v, p);
-      }
+      });
 #pragma omp for schedule(static)
-      for (index_t i = 0; i < nm; ++i) {
+      for (index_t i = 0; i < nm; ++i) errors.run([&] {
         const index_t v = s.moving[i];
         s.v1[v] = 0.5 * (s.v1[v] + node_velocity(mesh, state, targets, v));
-      }
+      });
 #pragma omp for schedule(static)
-      for (index_t i = 0; i < nm; ++i) {
+      for (index_t i = 0; i < nm; ++i) errors.run([&] {
         const index_t v = s.moving[i];
         const SurfacePoint p =
             frozen.project(s.x0[v] + s.len[v].move(opt.step, s.v1[v]), state.hint[v]);
         mesh.set_position(v, p.point);
         state.sample(v, p);
         s.held[v] = 0;
-      }
+      });
     }
+    errors.rethrow();
     // Fold guard, as in relax_global (two phases per round: thread-count independent).
     long held = 0;
     for (int rnd = 0; rnd < 3; ++rnd) {
@@ -263,22 +278,23 @@ RelaxResult relax_active(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeSta
 #pragma omp parallel if (nm > kParallelMin)
       {
 #pragma omp for schedule(static)
-        for (index_t i = 0; i < nm; ++i) {
+        for (index_t i = 0; i < nm; ++i) errors.run([&] {
           const index_t v = s.moving[i];
           s.revert[v] = (mesh.position(v) - s.x0[v]).squaredNorm() > 0 &&
                         step_folds(mesh, state, v, s.fold0[v]);
-        }
+        });
 #pragma omp for schedule(static) reduction(+ : reverted)
-        for (index_t i = 0; i < nm; ++i) {
+        for (index_t i = 0; i < nm; ++i) errors.run([&] {
           const index_t v = s.moving[i];
-          if (!s.revert[v]) continue;
+          if (!s.revert[v]) return;
           const SurfacePoint p = frozen.project(s.x0[v], state.hint[v]);
           mesh.set_position(v, p.point);
           state.sample(v, p);
           s.held[v] = 1;
           ++reverted;
-        }
+        });
       }
+      errors.rethrow();
       if (reverted == 0) break;
     }
     for (const index_t v : s.moving) {

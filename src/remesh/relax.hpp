@@ -37,6 +37,7 @@
 // results do not depend on the number of threads.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -74,11 +75,13 @@ constexpr double kSettle = 0.5;
 struct StepScale {
   double length = 0;    ///< l0'(v), capped: the step is dt * length * xdot
   double max_move = 0;  ///< kMaxMove * shortest edge
-  /// The displacement for velocity u over step dt, limited to max_move.
+  /// The displacement for velocity u over step dt, limited to max_move; none
+  /// where it is not finite (a velocity of a diverged or collapsed star).
   Vec3 move(double dt, const Vec3& u) const {
     Vec3 d = dt * length * u;
     const double n = d.norm();
-    return n > max_move ? Vec3(d * (max_move / n)) : d;
+    if (n <= max_move) return d;
+    return std::isfinite(n) && max_move > 0 ? Vec3(d * (max_move / n)) : Vec3::Zero();
   }
 };
 

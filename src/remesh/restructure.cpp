@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <sstream>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -49,6 +51,145 @@ double since(std::chrono::steady_clock::time_point& t) {
 void check_positive(double v, const char* name) {
   if (!(v > 0) || !std::isfinite(v))
     fail(ASM_E_INVALID_ARGUMENT, "parameter '", name, "' = ", v, " must be positive and finite");
+}
+
+// The safety net before the result is accepted: the rules asm_mesh_create
+// applies (finite positions, no degenerate triangle, every surface a positive
+// volume), plus no fold (a triangle standing more than 78 degrees off the
+// smooth surface's normal at one of its corners, or facing against the sum
+// of its corners' area-weighted normals), no edge cutting across the
+// body (its ends' normals more than 90 degrees apart and twice as far as on
+// any input edge), and every surface's volume within a factor kVolumeFactor
+// of its frozen input's (the nodes stay on that surface, so only the chordal
+// error of a coarse input may change it). Returns "" or what is wrong.
+constexpr double kVolumeFactor = 4.0;
+// A triangle standing more than 78 degrees off the surface normal at a
+// corner counts as folded: the fold guard of the relaxation (relax.cpp)
+// never steps a star beyond that, so only a pleat (a star whose triangles
+// face in nearly opposite directions) gets there.
+constexpr double kFoldCos = 0.2;
+std::string output_problem(const SurfaceMesh& work, const FrozenSurface& frozen,
+                           const NodeState& state) {
+  std::ostringstream os;
+  for (index_t v = 0; v < work.vertex_slots(); ++v)
+    if (!work.vertex_deleted(v) && !work.position(v).allFinite()) {
+      os << "node " << v << " has a non-finite position";
+      return os.str();
+    }
+  const SurfaceMesh& in = frozen.mesh();
+  // The output's own (unit) area-weighted vertex normals: a triangle facing
+  // against their sum at its corners is folded whatever the fits say.
+  std::vector<Vec3> area(static_cast<std::size_t>(work.vertex_slots()), Vec3::Zero());
+  for (index_t f = 0; f < work.face_slots(); ++f) {
+    if (work.face_deleted(f)) continue;
+    const Vec3 a = work.face_area_vector(f);
+    for (int k = 0; k < 3; ++k) area[work.corner(f, k)] += a;
+  }
+  for (Vec3& a : area) a.normalize();
+  long folded = 0;
+  index_t fold_node = kInvalid;
+  for (index_t f = 0; f < work.face_slots(); ++f) {
+    if (work.face_deleted(f)) continue;
+    const Vec3 a = work.face_area_vector(f);
+    const Vec3 &p0 = work.position(work.corner(f, 0)), &p1 = work.position(work.corner(f, 1)),
+               &p2 = work.position(work.corner(f, 2));
+    const double lmax2 =
+        std::max({(p1 - p0).squaredNorm(), (p2 - p1).squaredNorm(), (p0 - p2).squaredNorm()});
+    if (!(a.norm() > 1e-14 * lmax2)) {  // asm_mesh_create's rule (core/surface_mesh.cpp)
+      os << "a triangle is degenerate (zero area)";
+      return os.str();
+    }
+    index_t bad = kInvalid;
+    for (int k = 0; k < 3 && bad == kInvalid; ++k)
+      if (!(a.dot(state.normal[work.corner(f, k)]) > kFoldCos * a.norm())) bad = work.corner(f, k);
+    const index_t c0 = work.corner(f, 0);
+    if (bad == kInvalid &&
+        !(a.dot(area[c0] + area[work.corner(f, 1)] + area[work.corner(f, 2)]) > 0))
+      bad = c0;
+    if (bad != kInvalid && folded++ == 0) fold_node = bad;
+  }
+  // Long chords: an edge whose ends' surface normals differ by more than 90
+  // degrees, and by more than twice as much as on any input edge, cuts
+  // across the body instead of following the surface. Catches meshes whose
+  // nodes crowded into one region (intersecting surfaces with a gap length
+  // scale, found by fuzzing: volume 3.7 -> 1.0 with every node on its
+  // sphere, no fold).
+  if (folded == 0) {
+    auto least_dot = [](const SurfaceMesh& m, const Vec3* n) {
+      double least = 1;
+      for (index_t h = 0; h < 3 * m.face_slots(); ++h)
+        if (!m.face_deleted(SurfaceMesh::face_of(h)) && m.from(h) < m.to(h))
+          least = std::min(least, n[m.from(h)].dot(n[m.to(h)]));
+      return least;
+    };
+    const double out = least_dot(work, state.normal.data());
+    if (out < 0) {
+      // Allowed: twice the input's largest angle (a flip of two input
+      // triangles joins their far corners), at least 90 degrees.
+      const double deg = 180 / 3.141592653589793;
+      const double input =
+          std::acos(std::clamp(least_dot(in, frozen.geometry().normal.data()), -1.0, 1.0));
+      const double angle = std::acos(std::clamp(out, -1.0, 1.0));
+      if (angle > 2 * input) {
+        os << "an edge cuts across the surface (its ends' normals are " << angle * deg
+           << " degrees apart, at most " << input * deg << " on the input)";
+        return os.str();
+      }
+    }
+  }
+  if (folded > 0) {
+    os << folded << " of its " << work.face_count()
+       << " triangles are folded over (standing more than 78 degrees off the surface or "
+          "facing against their corners' stars; the first at node "
+       << fold_node << ")";
+    return os.str();
+  }
+  // Volumes per surface in one sweep each (SurfaceMesh::volume(s) is a sweep
+  // per surface); a surface of the output is compared with the frozen
+  // surface its first node lies on.
+  auto volumes = [](const SurfaceMesh& m) {
+    std::vector<double> vol(static_cast<std::size_t>(m.surface_count()), 0.0);
+    for (index_t f = 0; f < m.face_slots(); ++f) {
+      if (m.face_deleted(f)) continue;
+      const Vec3& p0 = m.position(m.corner(f, 0));
+      vol[static_cast<std::size_t>(m.surface_of(m.corner(f, 0)))] +=
+          p0.dot(m.position(m.corner(f, 1)).cross(m.position(m.corner(f, 2)))) / 6.0;
+    }
+    return vol;
+  };
+  const std::vector<double> vout = volumes(work), vfrozen = volumes(in);
+  std::vector<index_t> origin(vout.size(), kInvalid);
+  for (index_t v = 0; v < work.vertex_slots(); ++v) {
+    if (work.vertex_deleted(v)) continue;
+    index_t& o = origin[static_cast<std::size_t>(work.surface_of(v))];
+    if (o == kInvalid) o = in.surface_of(state.hint[v]);
+  }
+  for (std::size_t s = 0; s < vout.size(); ++s) {
+    const double vol = vout[s];
+    const double vin = origin[s] == kInvalid ? vol : vfrozen[static_cast<std::size_t>(origin[s])];
+    if (!(vol > 0) || !(vol <= kVolumeFactor * vin) || !(kVolumeFactor * vol >= vin)) {
+      os << "surface " << s << " encloses a volume of " << vol << " (the input's: " << vin << ")";
+      return os.str();
+    }
+  }
+  return os.str();
+}
+
+// Triangles of the (repaired) input facing against the fitted normal at one
+// of their corners: an input that does not resolve its own surface.
+long faces_against_fits(const FrozenSurface& frozen) {
+  const SurfaceMesh& m = frozen.mesh();
+  long n = 0;
+  for (index_t f = 0; f < m.face_slots(); ++f) {
+    if (m.face_deleted(f)) continue;
+    const Vec3 a = m.face_area_vector(f);
+    for (int k = 0; k < 3; ++k)
+      if (!(a.dot(frozen.geometry().normal[m.corner(f, k)]) > 0)) {
+        ++n;
+        break;
+      }
+  }
+  return n;
 }
 
 }  // namespace
@@ -340,6 +481,24 @@ RestructureReport restructure(SurfaceMesh& mesh, const Params& params,
   rep.energy_after = e.energy;
   rep.max_rel_deviation = e.max_rel;
   rep.target_nodes_out = integrate_density(work, state.rho0);
+
+  // The result must be a mesh asm_mesh_create accepts, on the input's
+  // surface and facing the same way. Inputs whose fits cannot carry the
+  // restructuring (coarse, distorted stars; found by fuzzing) could fold or
+  // turn it inside out; the mesh is then left as it was (docs/reliability.md).
+  if (tuning.check_output) {
+    const std::string problem = output_problem(work, frozen, state);
+    if (!problem.empty()) {
+      const long against = faces_against_fits(frozen);
+      std::string why;
+      if (against > 0)
+        why = "the input does not resolve its own surface (" + std::to_string(against) +
+              " of its triangles face against the local surface fits at their corners): refine "
+              "it; ";
+      fail(ASM_E_INVALID_MESH, "restructuring this mesh failed: ", problem, " after ", rep.passes,
+           " passes (max |xdot| = ", rep.max_speed, "); ", why, "the mesh is unchanged");
+    }
+  }
 
   transfer_fields(frozen, mesh, work, state);
   work.compact();

@@ -65,6 +65,10 @@ struct RestructureTuning {
   /// End phase 1 with a verification pass too (PassTrace::verification;
   /// for the tests of the work lists: phase 2 always ends with one).
   bool verify_phase1 = false;
+  /// The final check of the output (restructure.cpp: finite, no degenerate
+  /// or folded triangle, volumes positive and near the input's); off only
+  /// to look at what a failing input would have given (tools, never the C API).
+  bool check_output = true;
   /// Called after every pass (may be empty).
   std::function<void(const PassTrace&)> on_pass;
 };
@@ -104,7 +108,11 @@ struct RestructureReport {
 /// node count exceeds MAX_VERTICES; checked before refining),
 /// ASM_E_NOT_CONVERGED (pass cap reached: in that case the restructured mesh
 /// IS swapped in -- it is valid, only not fully equilibrated -- and the report
-/// is written to `*report_on_failure` if given).
+/// is written to `*report_on_failure` if given). A result that fails the
+/// final check (non-finite, degenerate or folded triangles, a surface inside
+/// out or far from the input's volume: an input whose fits do not resolve
+/// its surface) is ASM_E_INVALID_MESH ("restructuring this mesh failed:
+/// ..."), the mesh unchanged.
 RestructureReport restructure(SurfaceMesh& mesh, const Params& params,
                               const RestructureInputs& inputs = {},
                               const RestructureTuning& tuning = {},

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "core/parallel.hpp"
 #include "remesh/length_scale.hpp"
 #include "remesh/node_state.hpp"
 
@@ -84,18 +85,20 @@ void compute_targets(const SurfaceMesh& mesh, const std::vector<double>& rho0, T
   t.rho_bar.assign(nv, 0.0);
   t.A0.assign(nf, 0.0);
   t.l0p.assign(nv, 0.0);
+  ParallelErrors errors;  // no exception may leave the region (core/parallel.hpp)
 #pragma omp parallel if (nv > kParallelMin)
   {
 #pragma omp for schedule(static)
     for (index_t v = 0; v < nv; ++v)
-      if (!mesh.vertex_deleted(v)) t.rho_bar[v] = rho_bar_at(mesh, rho0, v);
+      errors.run([&] { if (!mesh.vertex_deleted(v)) t.rho_bar[v] = rho_bar_at(mesh, rho0, v); });
 #pragma omp for schedule(static)
     for (index_t f = 0; f < nf; ++f)
-      if (!mesh.face_deleted(f)) t.A0[f] = a0_at(mesh, t.rho_bar, f);
+      errors.run([&] { if (!mesh.face_deleted(f)) t.A0[f] = a0_at(mesh, t.rho_bar, f); });
 #pragma omp for schedule(static)
     for (index_t v = 0; v < nv; ++v)
-      if (!mesh.vertex_deleted(v)) t.l0p[v] = l0p_at(mesh, t.A0, v);
+      errors.run([&] { if (!mesh.vertex_deleted(v)) t.l0p[v] = l0p_at(mesh, t.A0, v); });
   }
+  errors.rethrow();
 }
 
 void refresh_targets(const SurfaceMesh& mesh, const std::vector<double>& rho0,

@@ -14,7 +14,8 @@
 // Oracles: create/restructure fail only with the documented statuses and a
 // proper message, leave the mesh bit for bit unchanged on failure, and a
 // restructured mesh is valid (see fuzz_common.hpp), within the node cap,
-// and agrees with its report.
+// agrees with its report, keeps its volume within a factor 4 of the
+// input's and has no folded triangle (check_restructured_shape).
 #include "fuzz_common.hpp"
 
 namespace {
@@ -150,6 +151,60 @@ asm_mesh* star(Input& in) {
 
 constexpr int64_t kMaxVertices = 3000;
 
+double total_volume(const asm_mesh* m) {
+  double v = 0;
+  if (asm_mesh_volume(&v, m, ASM_ALL_SURFACES) != ASM_OK) fuzz::fuzz_fail("volume of a valid mesh");
+  return v;
+}
+
+// A restructured mesh stays on the input's surface, facing the same way:
+// its volume within a factor 4 of the input's (only a coarse input's chordal
+// error may change it), and no folded triangle: none facing against the sum
+// of its corners' area-weighted normals, nor against the output's own fitted
+// normal at all three corners. (The own fit at one corner is no reference
+// alone: on a coarse unconverged output a fit that did not converge can
+// point anywhere.)
+void check_restructured_shape(const asm_mesh* m, double volume_in, const asm_params* params) {
+  const double v = total_volume(m);
+  if (!(v <= 4.0 * volume_in) || !(4.0 * v >= volume_in))
+    fuzz::fuzz_fail("the restructured volume is far from the input's");
+  const fuzz::Arrays a = fuzz::arrays_of(m);
+  const size_t nv = a.xyz.size() / 3, nt = a.tri.size() / 3;
+  std::vector<double> n(3 * nv), area(3 * nv, 0.0), f(3 * nt);
+  if (asm_mesh_geometry(n.data(), n.size(), m, params, ASM_GEOMETRY_NORMALS) != ASM_OK)
+    fuzz::fuzz_fail("normals of a restructured mesh");
+  for (size_t t = 0; t < nt; ++t) {
+    const double* p[3];
+    for (int k = 0; k < 3; ++k) p[k] = &a.xyz[3 * static_cast<size_t>(a.tri[3 * t + k])];
+    double e1[3], e2[3];
+    for (int c = 0; c < 3; ++c) {
+      e1[c] = p[1][c] - p[0][c];
+      e2[c] = p[2][c] - p[0][c];
+    }
+    f[3 * t] = e1[1] * e2[2] - e1[2] * e2[1];
+    f[3 * t + 1] = e1[2] * e2[0] - e1[0] * e2[2];
+    f[3 * t + 2] = e1[0] * e2[1] - e1[1] * e2[0];
+    for (int k = 0; k < 3; ++k)
+      for (int c = 0; c < 3; ++c)
+        area[3 * static_cast<size_t>(a.tri[3 * t + k]) + c] += f[3 * t + c];
+  }
+  for (size_t t = 0; t < nt; ++t) {
+    const double* ft = &f[3 * t];
+    double sum[3] = {0, 0, 0};
+    int against = 0;
+    for (int k = 0; k < 3; ++k) {
+      const size_t w = static_cast<size_t>(a.tri[3 * t + k]);
+      const double* nk = &n[3 * w];
+      if (!(ft[0] * nk[0] + ft[1] * nk[1] + ft[2] * nk[2] > 0)) ++against;
+      const double len = std::sqrt(area[3 * w] * area[3 * w] + area[3 * w + 1] * area[3 * w + 1] +
+                                   area[3 * w + 2] * area[3 * w + 2]);
+      for (int c = 0; c < 3; ++c) sum[c] += len > 0 ? area[3 * w + c] / len : 0.0;
+    }
+    if (against == 3 || !(ft[0] * sum[0] + ft[1] * sum[1] + ft[2] * sum[2] > 0))
+      fuzz::fuzz_fail("a restructured triangle faces against the surface (folded)");
+  }
+}
+
 asm_params* params_from(Input& in) {
   asm_params* p = nullptr;
   const uint8_t b1 = in.u8(), b2 = in.u8(), b3 = in.u8(), b4 = in.u8();
@@ -198,6 +253,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   fuzz::check_valid_mesh(m);
   const fuzz::Arrays before = fuzz::arrays_of(m);
+  const double volume_in = total_volume(m);
   // ASMESH_FUZZ_DUMP=FILE.off writes the created mesh (for a reproducer
   // that needs no harness).
   if (const char* dump = std::getenv("ASMESH_FUZZ_DUMP"))
@@ -260,6 +316,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       fuzz::fuzz_fail("the report's node counts disagree with the mesh");
     if ((st == ASM_OK) != (report.converged == 1))
       fuzz::fuzz_fail("the report's converged flag disagrees with the status", st);
+    check_restructured_shape(m, volume_in, params);
   } else {
     fuzz::check_status(st, {ASM_E_INVALID_MESH, ASM_E_LIMIT});
     fuzz::check_message(st);

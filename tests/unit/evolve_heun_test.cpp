@@ -147,7 +147,8 @@ TEST(EvolveHeun, NormalVelocityMovesTheSurfaceNotTheNodes) {
   // on the exactly deformed surface exp(G t) S: |exp(-G t) x| = 1 for the
   // unit sphere S. The full velocity misses it by Heun's O(dt^2) only; the
   // normal velocity also by (fit normal error) x (tangential speed), which
-  // is O(h^2) (measured: 1.4e-2, 4.5e-3, 1.4e-3 on 162, 642, 2562 nodes, the
+  // is O(h^2) (measured with the paraboloid normals: 1.4e-2, 4.5e-3, 1.4e-3 on 162, 642,
+  // 2562 nodes; with the two-ring cubic normals of src/evolve 8.9e-3, 2.2e-3, 3.9e-4; the
   // same for 16, 32 and 64 steps).
   Matrix3d g = Matrix3d::Zero();
   g.diagonal() << -0.25, -0.25, 0.5;  // axisymmetric strain

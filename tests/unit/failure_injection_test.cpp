@@ -4,14 +4,21 @@
 // must leave the mesh valid and equal to its state before the call, and give
 // a status (ASM_E_OUT_OF_MEMORY, ASM_E_CALLBACK), never a crash.
 //
-// The injector: this executable replaces the global operator new. When armed
-// on the calling thread with a countdown k, the k-th allocation made on that
-// thread throws std::bad_alloc. (OpenMP workers are not armed; the meshes
-// here are below the size at which the library's loops go parallel, so the
-// whole call runs on this thread.) Every k from 1 up to the call's
-// allocation count is tried for the smaller calls; for the larger ones a
-// dense prefix and an even sample of the rest.
+// The injector: this executable replaces the global operator new. Armed on
+// the calling thread with a countdown k, the k-th allocation made on that
+// thread throws std::bad_alloc; armed for the workers, the k-th allocation
+// made on any other thread (the OpenMP workers of the call) throws. Every k
+// from 1 up to the call's allocation count is tried for the smaller calls;
+// for the larger ones a dense prefix and an even sample of the rest.
+//
+// The worker cases run the calls with two OpenMP threads. The meshes are
+// below the size at which most of the library's loops go parallel (4096
+// nodes), but the vertex fits (compute_vertex_geometry) always run as a team,
+// and each worker allocates its workspace there: those allocations fail, on
+// the worker, and must come back to the caller as ASM_E_OUT_OF_MEMORY
+// (core/parallel.hpp) instead of terminating the process.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <atomic>
 #include <cmath>
@@ -27,10 +34,23 @@ namespace {
 
 thread_local long g_countdown = 0;  // 0 = disarmed
 thread_local long g_allocations = 0;
+// The test's own thread; every other thread is a worker of the library's calls.
+thread_local bool t_caller = false;
+std::atomic<long> g_worker_countdown{0};  // 0 = disarmed
+std::atomic<long> g_worker_allocations{0};
+std::atomic<bool> g_worker_fired{false};
 
 void* allocate(std::size_t n) {
   ++g_allocations;
   if (g_countdown > 0 && --g_countdown == 0) throw std::bad_alloc();
+  if (!t_caller) {
+    g_worker_allocations.fetch_add(1, std::memory_order_relaxed);
+    if (g_worker_countdown.load(std::memory_order_relaxed) > 0 &&
+        g_worker_countdown.fetch_sub(1, std::memory_order_relaxed) == 1) {
+      g_worker_fired = true;
+      throw std::bad_alloc();
+    }
+  }
   if (void* p = std::malloc(n ? n : 1)) return p;
   throw std::bad_alloc();
 }
@@ -132,35 +152,62 @@ std::vector<long> countdowns(long total, long dense, long samples) {
   return ks;
 }
 
-// Runs `call` on clones of `base` with every countdown; each failure must be
+enum class Where { kCaller, kWorkers };
+
+// Sets the OpenMP thread count for a test and restores it.
+class Threads {
+ public:
+  explicit Threads(int n) : old_(omp_get_max_threads()) { omp_set_num_threads(n); }
+  ~Threads() { omp_set_num_threads(old_); }
+
+ private:
+  int old_;
+};
+
+// Runs `call` on clones of `base` with every countdown, on the calling
+// thread's allocations or on the workers'; each failure must be
 // ASM_E_OUT_OF_MEMORY with the clone unchanged and valid. Returns how many
 // injected failures were seen.
 template <class Call>
-long inject_allocation_failures(const asm_mesh* base, Call call, long dense, long samples) {
-  // Count the allocations of one clean call.
+long inject_allocation_failures(const asm_mesh* base, Call call, long dense, long samples,
+                                Where where = Where::kCaller) {
+  t_caller = true;
+  // Count the allocations of one clean call, after a first one: a first
+  // call also makes the one-time allocations of the process (OpenMP's
+  // thread pool, static tables), which later calls do not repeat.
   asm_mesh* probe = nullptr;
   EXPECT_EQ(asm_mesh_clone(&probe, base), ASM_OK);
+  EXPECT_EQ(call(probe), ASM_OK) << asm_last_error();
+  asm_mesh_destroy(probe);
+  EXPECT_EQ(asm_mesh_clone(&probe, base), ASM_OK);
   g_allocations = 0;
+  g_worker_allocations = 0;
   const asm_status clean = call(probe);
-  const long total = g_allocations;
+  const long total = where == Where::kCaller ? g_allocations : g_worker_allocations.load();
   asm_mesh_destroy(probe);
   EXPECT_EQ(clean, ASM_OK) << asm_last_error();
-  EXPECT_GT(total, 10);
-  ::testing::Test::RecordProperty("allocations", std::to_string(total));
+  EXPECT_GT(total, where == Where::kCaller ? 10 : 0);
+  ::testing::Test::RecordProperty(where == Where::kCaller ? "allocations" : "worker_allocations",
+                                  std::to_string(total));
 
   const Snapshot before = snapshot(base);
   long failures = 0;
   for (long k : countdowns(total, dense, samples)) {
     asm_mesh* m = nullptr;
     EXPECT_EQ(asm_mesh_clone(&m, base), ASM_OK);
-    g_countdown = k;
+    g_worker_fired = false;
+    if (where == Where::kCaller)
+      g_countdown = k;
+    else
+      g_worker_countdown = k;
     const asm_status st = call(m);
-    const bool fired = g_countdown == 0;
+    const bool fired = where == Where::kCaller ? g_countdown == 0 : g_worker_fired.load();
     g_countdown = 0;
+    g_worker_countdown = 0;
     if (st != ASM_OK) {
       ++failures;
-      EXPECT_TRUE(fired) << "k = " << k << ": failed without an injected fault: "
-                         << asm_last_error();
+      EXPECT_TRUE(fired) << "k = " << k
+                         << ": failed without an injected fault: " << asm_last_error();
       EXPECT_EQ(st, ASM_E_OUT_OF_MEMORY) << "k = " << k << ": " << asm_last_error();
       EXPECT_TRUE(snapshot(m) == before) << "k = " << k << ": mesh changed by a failed call";
       expect_valid(m);
@@ -194,6 +241,41 @@ TEST(FailureInjection, StepSurvivesEveryAllocationFailure) {
   const long failures = inject_allocation_failures(
       base, [&](asm_mesh* m) { return asm_step(m, p, v, 0.01, nullptr); }, 120, 180);
   EXPECT_GT(failures, 250);
+  asm_params_destroy(p);
+  asm_velocity_destroy(v);
+  asm_mesh_destroy(base);
+}
+
+// The same with two OpenMP threads, failing the allocations of the workers.
+TEST(FailureInjection, RestructureSurvivesAllocationFailuresOnWorkerThreads) {
+  const Threads threads(2);
+  asm_mesh* base = sphere_with_field(1);
+  asm_params* p = nullptr;
+  ASSERT_EQ(asm_params_create(&p), ASM_OK);
+  ASSERT_EQ(asm_params_set_double(p, ASM_PARAM_ALPHA, 0.3), ASM_OK);
+  const long failures = inject_allocation_failures(
+      base, [&](asm_mesh* m) { return asm_restructure(m, p, nullptr); }, 120, 180, Where::kWorkers);
+  EXPECT_GT(failures, 0);
+  ::testing::Test::RecordProperty("worker_failures", std::to_string(failures));
+  asm_params_destroy(p);
+  asm_mesh_destroy(base);
+}
+
+TEST(FailureInjection, StepSurvivesAllocationFailuresOnWorkerThreads) {
+  const Threads threads(2);
+  asm_mesh* base = sphere_with_field(1);
+  double g[9];
+  ASSERT_EQ(asm_flow_gradient(g, ASM_FLOW_SHEAR), ASM_OK);
+  asm_velocity* v = nullptr;
+  ASSERT_EQ(asm_velocity_create_drops(&v, g, 0.2, 3.0), ASM_OK);
+  asm_params* p = nullptr;
+  ASSERT_EQ(asm_params_create(&p), ASM_OK);
+  ASSERT_EQ(asm_params_set_double(p, ASM_PARAM_ALPHA, 0.4), ASM_OK);
+  const long failures = inject_allocation_failures(
+      base, [&](asm_mesh* m) { return asm_step(m, p, v, 0.01, nullptr); }, 120, 180,
+      Where::kWorkers);
+  EXPECT_GT(failures, 0);
+  ::testing::Test::RecordProperty("worker_failures", std::to_string(failures));
   asm_params_destroy(p);
   asm_velocity_destroy(v);
   asm_mesh_destroy(base);
