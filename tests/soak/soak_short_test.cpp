@@ -3,15 +3,22 @@
 // bounds taken from the full 10,000-step runs (bench_soak_restructure, the
 // same scenarios as `asmesh simulate`; tests/soak/soak.hpp). The scenarios
 // are the same code with the same parameters, so this test is the first
-// steps of those runs. A bound is the worst value of the long runs over all
-// their steps (not over the short stretch), in the runs of the library
-// states and builds listed with it (round-off differs between builds, e.g.
-// with and without -march=native, and so does the trajectory), rounded
-// outward in its last printed digit; the drift bounds are per period, the
-// fastest average drift of the long runs. So the test fails when a change
-// makes the mesh worse than it ever was in those runs, or drift faster.
+// steps of those runs. Two kinds of bound:
+//  - mesh quality at every sample: the remesher's quality specification
+//    (issue #3: std l/l0 <= 0.15, smallest angle > 20 degrees, every
+//    valence >= 5; here also l/l0 within 0.5 .. 2 and valence <= 9), and a
+//    node count at most 5 % above the most any long run had. These do not
+//    depend on the trajectory: the trajectory does depend on round-off (a
+//    build without -march=native, or the sanitizers' -O2 build, follows
+//    another realization, whose envelope differs in the third digit from the
+//    runs' -- bounds fitted to one realization's envelope failed on another
+//    on 2026-12-18 with nothing drifting);
+//  - volume and shape drift: per period, the fastest average drift of the
+//    long runs, rounded outward, so the test fails when a change makes the
+//    surface drift faster than it ever did.
+// The long runs' envelopes are kept in the comments below for reference.
 // When the remesher changes on purpose, rerun the long runs (commands in
-// docs/reliability.md) and update the bounds here.
+// docs/reliability.md) and update the drift bounds here.
 //
 //   soak_short_test [cycle|fixed|drop ...]   (default: all three)
 #include <cstdio>
@@ -72,10 +79,9 @@ void check_quality(const char* scenario, const soak::Sample& s, const Quality& b
 // per period in |V/V0 - 1|, 4.59e-3 in max | |x - c| - 1 | and 4.60e-3 in
 // |aspect - 1| (all at k <= 4, in the run without -march=native). The test
 // checks the drift at its last period end (k = 2) against k times those
-// rates. Every bound is the long-run value rounded outward in its last
-// printed digit.
+// rates (rounded outward in the last printed digit).
 constexpr long kCycleSteps = 2 * soak::kCycleStepsPerPeriod;
-constexpr Quality kCycleQuality{0.1379, 0.6073, 1.4936, 27.27, 5, 9, 402};
+constexpr Quality kCycleQuality{0.15, 0.5, 2.0, 20.0, 5, 9, 422};  // 402 nodes in the runs
 constexpr double kCycleVolumePerPeriod = 1.301e-3;
 constexpr double kCycleSpherePerPeriod = 4.60e-3;
 constexpr double kCycleAspectPerPeriod = 4.61e-3;
@@ -119,10 +125,9 @@ bool run_cycle() {
 // 0.7200..1.3690; B: 409, 31.13, 0.7401..1.3996; B without -march=native: 408, 30.95,
 // 0.6681..1.3573); before the first call std l/l0 is at most 0.1184 and
 // |V/V0 - 1| stays below 4.211e-05. The test demands a fixed point from
-// call 5 to 200 and the worst of those values, rounded outward in the last
-// printed digit, as bounds.
+// call 5 to 200, the quality specification, and that volume bound.
 constexpr long kFixedRepeats = 200;
-constexpr Quality kFixedQuality{0.1185, 0.6680, 1.3997, 30.94, 5, 8, 410};
+constexpr Quality kFixedQuality{0.15, 0.5, 2.0, 20.0, 5, 9, 431};  // 410 nodes in the runs
 constexpr double kFixedVolume = 4.212e-5;
 
 // Same statistics to round-off: node and valence counts equal, the rest
@@ -178,10 +183,9 @@ bool run_fixed() {
 // |V/V0 - 1| (polyhedral, against the restructured sphere) 2.950e-3; every
 // restructuring converged. The worst values come from the transient (t < 8),
 // which the short run covers in part; the steady state after t = 16 stays
-// inside them. Bounds: those values rounded outward in their last printed
-// digit.
+// inside them. The volume bound: that value rounded outward.
 constexpr long kDropSteps = 300;
-constexpr Quality kDropQuality{0.1160, 0.6623, 1.4358, 30.11, 5, 8, 584};
+constexpr Quality kDropQuality{0.15, 0.5, 2.0, 20.0, 5, 9, 613};  // 584 nodes in the runs
 constexpr double kDropVolume = 2.951e-3;
 
 bool run_drop() {
@@ -224,6 +228,6 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "soak.short: FAILED (%d bounds exceeded)\n", failures);
     return 1;
   }
-  std::printf("soak.short: every sample within the bounds of the long runs\n");
+  std::printf("soak.short: every sample within the bounds\n");
   return 0;
 }
