@@ -37,6 +37,22 @@ Vec3 area_weighted_normal(const SurfaceMesh& mesh, index_t v) {
   return sum;
 }
 
+namespace {
+
+// Appends to ids, which holds v's first ring, the second ring: the
+// neighbours of the first ring that are neither v nor listed already (in
+// the order met).
+void append_second_ring(const SurfaceMesh& mesh, index_t v, std::vector<index_t>& ids) {
+  const std::size_t n1 = ids.size();
+  for (std::size_t i = 0; i < n1; ++i)
+    mesh.for_each_outgoing(ids[i], [&](index_t h) {
+      const index_t w = mesh.to(h);
+      if (w != v && std::find(ids.begin(), ids.end(), w) == ids.end()) ids.push_back(w);
+    });
+}
+
+}  // namespace
+
 FitResult fit_vertex(const SurfaceMesh& mesh, index_t v, const GeometryOptions& options,
                      FitWorkspace& work, int* rings_used) {
   if (rings_used) *rings_used = 0;
@@ -65,14 +81,9 @@ FitResult fit_vertex(const SurfaceMesh& mesh, index_t v, const GeometryOptions& 
 
   // First and second rings: more points where the one ring has too few or
   // does not determine the paraboloid (a conic through the node).
-  for (int i = 0; i < n1; ++i) {
-    mesh.for_each_outgoing(work.ids[i], [&](index_t h) {
-      const index_t w = mesh.to(h);
-      if (w == v || std::find(work.ids.begin(), work.ids.end(), w) != work.ids.end()) return;
-      work.ids.push_back(w);
-      work.points.push_back(mesh.position(w));
-    });
-  }
+  append_second_ring(mesh, v, work.ids);
+  for (std::size_t i = static_cast<std::size_t>(n1); i < work.ids.size(); ++i)
+    work.points.push_back(mesh.position(work.ids[i]));
   FitResult two = fit_paraboloid(x0, work.points.data(), static_cast<int>(work.points.size()),
                                  guess, options.fit);
   if (!tried_one || rank(two.status) < rank(one.status)) {
@@ -99,14 +110,7 @@ void add_cubic_terms(const SurfaceMesh& mesh, VertexGeometry& g, bool set_normal
         // The points of the fit (one ring, or two), with their normals.
         ids.clear();
         mesh.for_each_outgoing(v, [&](index_t h) { ids.push_back(mesh.to(h)); });
-        if (g.rings[v] == 2) {
-          const std::size_t n1 = ids.size();
-          for (std::size_t i = 0; i < n1; ++i)
-            mesh.for_each_outgoing(ids[i], [&](index_t h) {
-              const index_t w = mesh.to(h);
-              if (w != v && std::find(ids.begin(), ids.end(), w) == ids.end()) ids.push_back(w);
-            });
-        }
+        if (g.rings[v] == 2) append_second_ring(mesh, v, ids);
         pts.clear();
         nrm.clear();
         for (index_t w : ids) {
@@ -139,12 +143,7 @@ std::vector<Vec3> two_ring_cubic_normals(const SurfaceMesh& mesh, const VertexGe
         if (mesh.vertex_deleted(v) || g.status[v] != FitStatus::kOk) return;
         ids.clear();
         mesh.for_each_outgoing(v, [&](index_t h) { ids.push_back(mesh.to(h)); });
-        const std::size_t n1 = ids.size();
-        for (std::size_t i = 0; i < n1; ++i)
-          mesh.for_each_outgoing(ids[i], [&](index_t h) {
-            const index_t w = mesh.to(h);
-            if (w != v && std::find(ids.begin(), ids.end(), w) == ids.end()) ids.push_back(w);
-          });
+        append_second_ring(mesh, v, ids);
         pts.clear();
         for (index_t w : ids) pts.push_back(mesh.position(w));
         cubic_graph_normal(g.fit[v], pts.data(), static_cast<int>(pts.size()), normal[v]);
