@@ -17,6 +17,10 @@ using Vec2 = Eigen::Vector2d;
 using Mat2 = Eigen::Matrix2d;
 using Vec5 = Eigen::Matrix<double, 5, 1>;
 using Mat5 = Eigen::Matrix<double, 5, 5>;
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+using Mat6 = Eigen::Matrix<double, 6, 6>;
+// The quadric fit's columns: the paraboloid's 5, the 4 cubic, the quadric term.
+constexpr int kQ = 10;
 
 // Right-handed orthonormal tangent pair (t1, t2) for a unit n, from the axis
 // least aligned with n. Any choice gives the same fit up to rounding: the
@@ -42,6 +46,57 @@ void set_placeholder(FitResult& r, const Vec3& x0, const Vec3& normal_guess) {
   r.kmin = r.kmax = 0;
   r.dir_min = r.fit.t1;
   r.dir_max = r.fit.t2;
+}
+
+// Solves the K x K symmetric system M y = rhs (row-major, kMaxK columns,
+// both overwritten) after equilibration to a unit diagonal, by Cholesky by
+// hand (a fixed-size Eigen LDLT of 9 or more trips GCC 12's
+// maybe-uninitialized). pivot_ratio: smallest over largest Cholesky pivot
+// of the equilibrated matrix, about its reciprocal condition number. False
+// on a non-positive diagonal or pivot, or a non-finite y.
+constexpr int kMaxK = 10;
+bool solve_spd(double (*M)[kMaxK], double* rhs, double* y, int K, double& pivot_ratio) {
+  double sc[kMaxK];
+  pivot_ratio = 0;
+  for (int i = 0; i < K; ++i) {
+    if (!(M[i][i] > 0) || !std::isfinite(M[i][i])) return false;
+    sc[i] = 1 / std::sqrt(M[i][i]);
+  }
+  for (int i = 0; i < K; ++i) {
+    rhs[i] *= sc[i];
+    for (int k = 0; k < K; ++k) M[i][k] *= sc[i] * sc[k];
+  }
+  double pmin = std::numeric_limits<double>::infinity(), pmax = 0;
+  for (int j = 0; j < K; ++j) {  // lower Cholesky factor in place
+    double d = M[j][j];
+    for (int k = 0; k < j; ++k) d -= M[j][k] * M[j][k];
+    if (!(d > 0)) return false;
+    pmin = std::min(pmin, d);
+    pmax = std::max(pmax, d);
+    M[j][j] = std::sqrt(d);
+    for (int i = j + 1; i < K; ++i) {
+      double t = M[i][j];
+      for (int k = 0; k < j; ++k) t -= M[i][k] * M[j][k];
+      M[i][j] = t / M[j][j];
+    }
+  }
+  pivot_ratio = pmin / pmax;
+  for (int i = 0; i < K; ++i) {
+    double t = rhs[i];
+    for (int k = 0; k < i; ++k) t -= M[i][k] * y[k];
+    y[i] = t / M[i][i];
+  }
+  for (int i = K - 1; i >= 0; --i) {
+    double t = y[i];
+    for (int k = i + 1; k < K; ++k) t -= M[k][i] * y[k];
+    y[i] = t / M[i][i];
+  }
+  bool finite = true;
+  for (int i = 0; i < K; ++i) {
+    y[i] *= sc[i];
+    finite = finite && std::isfinite(y[i]);
+  }
+  return finite;
 }
 
 // Design row of the height model in scaled local coordinates.
@@ -78,30 +133,71 @@ Vec3 LocalFit::to_global(double u, double v, double w) const {
   return origin + u * t1 + v * t2 + w * n;
 }
 
-double fit_height(const LocalFit& f, double u, double v) {
-  return (f.a * u + f.b * v + f.d) * u + (f.c * v + f.e) * v +
-         ((f.c30 * u + f.c21 * v) * u + f.c12 * v * v) * u + f.c03 * v * v * v;
-}
-
 namespace {
 
-// First and second derivatives of the height.
-inline void height_slope(const LocalFit& f, double u, double v, double& wu, double& wv) {
-  wu = 2 * f.a * u + f.b * v + f.d + 3 * f.c30 * u * u + 2 * f.c21 * u * v + f.c12 * v * v;
-  wv = f.b * u + 2 * f.c * v + f.e + f.c21 * u * u + 2 * f.c12 * u * v + 3 * f.c03 * v * v;
+// The paraboloid part F (with the cubic terms) and its derivatives.
+struct Jet {
+  double w = 0, wu = 0, wv = 0, wuu = 0, wuv = 0, wvv = 0;
+};
+
+inline Jet paraboloid_jet(const LocalFit& f, double u, double v) {
+  Jet j;
+  j.w = (f.a * u + f.b * v + f.d) * u + (f.c * v + f.e) * v +
+        ((f.c30 * u + f.c21 * v) * u + f.c12 * v * v) * u + f.c03 * v * v * v;
+  j.wu = 2 * f.a * u + f.b * v + f.d + 3 * f.c30 * u * u + 2 * f.c21 * u * v + f.c12 * v * v;
+  j.wv = f.b * u + 2 * f.c * v + f.e + f.c21 * u * u + 2 * f.c12 * u * v + 3 * f.c03 * v * v;
+  j.wuu = 2 * f.a + 6 * f.c30 * u + 2 * f.c21 * v;
+  j.wuv = f.b + 2 * f.c21 * u + 2 * f.c12 * v;
+  j.wvv = 2 * f.c + 2 * f.c12 * u + 6 * f.c03 * v;
+  return j;
 }
-inline void height_hessian(const LocalFit& f, double u, double v, double& wuu, double& wuv,
-                           double& wvv) {
-  wuu = 2 * f.a + 6 * f.c30 * u + 2 * f.c21 * v;
-  wuv = f.b + 2 * f.c21 * u + 2 * f.c12 * v;
-  wvv = 2 * f.c + 2 * f.c12 * u + 6 * f.c03 * v;
+
+// The height w = G(F) of the quadric term (parabolic_fit.hpp, LocalFit):
+// G = 2F / (1 + sqrt(s)), s = 1 - 4 m F, G' = 1 / sqrt(s), G'' = 2 m / s^1.5;
+// below s = 1/4 the tangent line of G at s = 1/4.
+constexpr double kQuadricMinDisc = 0.25;
+
+inline void quadric_map(double m, double F, double& G, double& G1, double& G2) {
+  const double s = 1 - 4 * m * F;
+  if (s >= kQuadricMinDisc) {
+    const double r = std::sqrt(s);
+    G = 2 * F / (1 + r);
+    G1 = 1 / r;
+    G2 = 2 * m / (s * r);
+    return;
+  }
+  const double Fs = (1 - kQuadricMinDisc) / (4 * m);  // where s = 1/4 (m != 0 here)
+  G1 = 2;                                             // 1 / sqrt(1/4)
+  G = 2 * Fs / 1.5 + G1 * (F - Fs);
+  G2 = 0;
+}
+
+inline Jet height_jet(const LocalFit& f, double u, double v) {
+  Jet j = paraboloid_jet(f, u, v);
+  if (f.m == 0) return j;
+  double G, G1, G2;
+  quadric_map(f.m, j.w, G, G1, G2);
+  Jet h;
+  h.w = G;
+  h.wu = G1 * j.wu;
+  h.wv = G1 * j.wv;
+  h.wuu = G1 * j.wuu + G2 * j.wu * j.wu;
+  h.wuv = G1 * j.wuv + G2 * j.wu * j.wv;
+  h.wvv = G1 * j.wvv + G2 * j.wv * j.wv;
+  return h;
+}
+
+inline void height_slope(const LocalFit& f, double u, double v, double& wu, double& wv) {
+  const Jet j = height_jet(f, u, v);
+  wu = j.wu;
+  wv = j.wv;
 }
 
 }  // namespace
 
+double fit_height(const LocalFit& f, double u, double v) { return height_jet(f, u, v).w; }
+
 bool add_cubic_terms(LocalFit& f, const Vec3* pts, const Vec3* normals, int n) {
-  using Vec6 = Eigen::Matrix<double, 6, 1>;
-  using Mat6 = Eigen::Matrix<double, 6, 6>;
   if (n <= 0 || !pts || !normals) return false;
   double sum_d2 = 0;
   for (int j = 0; j < n; ++j) sum_d2 += (pts[j] - f.origin).squaredNorm();
@@ -110,6 +206,8 @@ bool add_cubic_terms(LocalFit& f, const Vec3* pts, const Vec3* normals, int n) {
   // Unknowns y = (d, e, c30 h^2, c21 h^2, c12 h^2, c03 h^2); equations in
   // scaled coordinates U = u / h, V = v / h, all of order one: the height
   // residual / h, and the two slope residuals of each neighbour's normal.
+  // With a quadric term the targets are those of F, the inverse of
+  // w = G(F): F = z - m z^2 and F_u = w_u (1 - 2 m z).
   Mat6 M = Mat6::Zero();
   Vec6 rhs = Vec6::Zero();
   int slopes = 0;
@@ -121,11 +219,13 @@ bool add_cubic_terms(LocalFit& f, const Vec3* pts, const Vec3* normals, int n) {
     Vec6 row;
     row << U, V, U * U * U, U * U * V, U * V * V, V * V * V;
     M.noalias() += row * row.transpose();
-    rhs.noalias() += ((l.z() - quad) / h) * row;
+    const double z = l.z(), g1inv = 1 - 2 * f.m * z;
+    rhs.noalias() += ((z - f.m * z * z - quad) / h) * row;
     const double nu = normals[j].dot(f.t1), nv = normals[j].dot(f.t2), nn = normals[j].dot(f.n);
     if (!(nn > 0.34)) continue;  // more than 70 degrees off: no slope equation
     ++slopes;
-    const double su = -nu / nn - (2 * f.a * u + f.b * v), sv = -nv / nn - (f.b * u + 2 * f.c * v);
+    const double su = -g1inv * nu / nn - (2 * f.a * u + f.b * v);
+    const double sv = -g1inv * nv / nn - (f.b * u + 2 * f.c * v);
     Vec6 ru, rv;
     ru << 1, 0, 3 * U * U, 2 * U * V, V * V, 0;
     rv << 0, 1, 0, U * U, 2 * U * V, 3 * V * V;
@@ -175,9 +275,8 @@ bool cubic_graph_normal(const LocalFit& f, const Vec3* pts, int n, Vec3& normal)
   const double h = std::sqrt(sum_d2 / n);
   if (!(h > 0) || !std::isfinite(h)) return false;
   // Normal equations in the scaled coordinates U = u / h, V = v / h (all
-  // entries of order one), equilibrated and solved by Cholesky by hand: a
-  // fixed-size 9 x 9 Eigen LDLT trips GCC 12's maybe-uninitialized.
-  double M[K][K] = {}, rhs[K] = {}, y[K], sc[K];
+  // entries of order one).
+  double M[K][kMaxK] = {}, rhs[K] = {}, y[K];
   for (int j = 0; j < n; ++j) {
     const Vec3 l = f.to_local(pts[j]);
     const double U = l.x() / h, V = l.y() / h;
@@ -187,42 +286,10 @@ bool cubic_graph_normal(const LocalFit& f, const Vec3* pts, int n, Vec3& normal)
       for (int k = 0; k < K; ++k) M[i][k] += r[i] * r[k];
     }
   }
-  for (int i = 0; i < K; ++i) {
-    if (!(M[i][i] > 0) || !std::isfinite(M[i][i])) return false;
-    sc[i] = 1 / std::sqrt(M[i][i]);
-  }
-  for (int i = 0; i < K; ++i) {
-    rhs[i] *= sc[i];
-    for (int k = 0; k < K; ++k) M[i][k] *= sc[i] * sc[k];
-  }
-  double pmin = std::numeric_limits<double>::infinity(), pmax = 0;
-  for (int j = 0; j < K; ++j) {  // lower Cholesky factor in place
-    double d = M[j][j];
-    for (int k = 0; k < j; ++k) d -= M[j][k] * M[j][k];
-    if (!(d > 0)) return false;
-    pmin = std::min(pmin, d);
-    pmax = std::max(pmax, d);
-    M[j][j] = std::sqrt(d);
-    for (int i = j + 1; i < K; ++i) {
-      double s = M[i][j];
-      for (int k = 0; k < j; ++k) s -= M[i][k] * M[j][k];
-      M[i][j] = s / M[j][j];
-    }
-  }
-  if (!(pmin >= 1e-8 * pmax)) return false;
-  for (int i = 0; i < K; ++i) {
-    double s = rhs[i];
-    for (int k = 0; k < i; ++k) s -= M[i][k] * y[k];
-    y[i] = s / M[i][i];
-  }
-  for (int i = K - 1; i >= 0; --i) {
-    double s = y[i];
-    for (int k = i + 1; k < K; ++k) s -= M[k][i] * y[k];
-    y[i] = s / M[i][i];
-  }
-  const double d = y[0] * sc[0], e = y[1] * sc[1];  // slopes (dimensionless)
-  if (!std::isfinite(d) || !std::isfinite(e) || std::abs(d) > 0.1 || std::abs(e) > 0.1)
-    return false;
+  double pivot_ratio = 0;
+  if (!solve_spd(M, rhs, y, K, pivot_ratio) || !(pivot_ratio >= 1e-8)) return false;
+  const double d = y[0], e = y[1];  // slopes (dimensionless)
+  if (std::abs(d) > 0.1 || std::abs(e) > 0.1) return false;
   normal = (f.n - d * f.t1 - e * f.t2).normalized();
   return true;
 }
@@ -239,9 +306,8 @@ SurfaceCurvature fit_curvature(const LocalFit& f, double u, double v) {
   // II x = k I x. With I = L L^T this is the symmetric problem
   // (L^-1 II L^-T) y = k y, x = L^-T y. At a converged node wu, wv ~ 0 and
   // this reduces to the eigenvalues of -[[2a, b], [b, 2c]].
-  double wu, wv, wuu, wuv, wvv;
-  height_slope(f, u, v, wu, wv);
-  height_hessian(f, u, v, wuu, wuv, wvv);
+  const Jet jet = height_jet(f, u, v);
+  const double wu = jet.wu, wv = jet.wv, wuu = jet.wuu, wuv = jet.wuv, wvv = jet.wvv;
   const double W = std::sqrt(1 + wu * wu + wv * wv);
 
   SurfaceCurvature s;
@@ -326,46 +392,85 @@ FitResult fit_paraboloid(const Vec3& x0, const Vec3* pts, int n, const Vec3& nor
   LocalFit fit;
   fit.origin = x0;
   bool converged = false;
+  bool use_quadric = options.quadric;
   int it = 0;
   while (it < options.max_iterations) {
     ++it;
     tangent_frame(nrm, t1, t2);
 
-    // Weighted normal equations M c = rhs of the scaled design matrix.
-    Mat5 M = Mat5::Zero();
-    Vec5 rhs = Vec5::Zero();
+    // Weighted normal equations M c = rhs of the scaled design matrix: the
+    // paraboloid's five columns, and for the quadric fit the four cubic
+    // ones and Z^2 (Z = the scaled height; the quadric term w = F + m w^2).
+    double MQ[kQ][kMaxK] = {}, rhsQ[kQ] = {};
+    double zmax = 0;
     for (int j = 0; j < n; ++j) {
       const double w = weights ? weights[j] : 1.0;
       if (w <= 0) continue;
       const Vec3 q = (pts[j] - x0) * inv_h;
-      const Vec5 phi = design_row(q.dot(t1), q.dot(t2));
-      M.noalias() += (w * phi) * phi.transpose();
-      rhs.noalias() += (w * q.dot(nrm)) * phi;
+      const double Z = q.dot(nrm), X = q.dot(t1), Y = q.dot(t2);
+      const double phi[kQ] = {X * X,     X * Y,     Y * Y,     X,         Y,
+                              X * X * X, X * X * Y, X * Y * Y, Y * Y * Y, Z * Z};
+      const int K = use_quadric ? kQ : 5;
+      for (int i = 0; i < K; ++i) {
+        rhsQ[i] += w * Z * phi[i];
+        for (int k = 0; k < K; ++k) MQ[i][k] += w * phi[i] * phi[k];
+      }
+      zmax = std::max(zmax, std::abs(Z));
     }
-    // Column equilibration (unit diagonal) before the solve and the
-    // condition estimate, so that the estimate measures how well the points
-    // determine the surface, not the relative size of the u^2 and u columns.
-    const Vec5 diag = M.diagonal();
-    if (!(diag.minCoeff() > 0)) {
-      r.status = FitStatus::kIllConditioned;
-      r.iterations = it;
-      return r;
+    // The quadric fit, where the points determine it and the term stays a
+    // correction (|m z| <= 1/2 at every point); else the paraboloid, for
+    // this and all later iterations.
+    Vec5 coef;
+    double m_scaled = 0;
+    Eigen::Vector4d cubic_scaled = Eigen::Vector4d::Zero();
+    bool quadric_solved = false;
+    if (use_quadric) {
+      double Mc[kQ][kMaxK], rc[kQ], y[kQ], ratio = 0;
+      std::copy(&MQ[0][0], &MQ[0][0] + kQ * kMaxK, &Mc[0][0]);
+      std::copy(rhsQ, rhsQ + kQ, rc);
+      // kappa h of the fit: the largest |eigenvalue| of [[2a, b], [b, 2c]] h.
+      const auto kappa_h = [&] {
+        return std::abs(y[0] + y[2]) + std::sqrt((y[0] - y[2]) * (y[0] - y[2]) + y[1] * y[1]);
+      };
+      if (solve_spd(Mc, rc, y, kQ, ratio) && ratio >= options.min_rcond &&
+          std::abs(y[kQ - 1]) * zmax <= 0.5 && kappa_h() <= options.quadric_max_kappa_h) {
+        quadric_solved = true;
+        coef << y[0], y[1], y[2], y[3], y[4];
+        cubic_scaled << y[5], y[6], y[7], y[8];
+        m_scaled = y[kQ - 1];
+        r.rcond = ratio;
+      } else {
+        use_quadric = false;
+      }
     }
-    const Vec5 s = diag.cwiseSqrt().cwiseInverse();
-    const Mat5 Ms = s.asDiagonal() * M * s.asDiagonal();
-    const Eigen::LDLT<Mat5> ldlt(Ms);
-    const double rcond = ldlt.info() == Eigen::Success && ldlt.isPositive() ? ldlt.rcond() : 0.0;
-    r.rcond = std::isfinite(rcond) ? rcond : 0.0;
-    if (!(r.rcond >= options.min_rcond)) {
-      r.status = FitStatus::kIllConditioned;
-      r.iterations = it;
-      return r;
+    Mat5 M5;
+    Vec5 rhs5;
+    for (int i = 0; i < 5; ++i) {
+      rhs5(i) = rhsQ[i];
+      for (int k = 0; k < 5; ++k) M5(i, k) = MQ[i][k];
     }
-    const Vec5 coef = s.cwiseProduct(ldlt.solve(s.cwiseProduct(rhs)));
-    if (!coef.allFinite()) {
-      r.status = FitStatus::kIllConditioned;
-      r.iterations = it;
-      return r;
+    if (!quadric_solved) {
+      // Column equilibration (unit diagonal) before the solve and the
+      // condition estimate, so that the estimate measures how well the
+      // points determine the surface, not the relative size of the u^2 and
+      // u columns.
+      const Vec5 diag = M5.diagonal();
+      if (!(diag.minCoeff() > 0)) {
+        r.status = FitStatus::kIllConditioned;
+        r.iterations = it;
+        return r;
+      }
+      const Vec5 s = diag.cwiseSqrt().cwiseInverse();
+      const Mat5 Ms = s.asDiagonal() * M5 * s.asDiagonal();
+      const Eigen::LDLT<Mat5> ldlt(Ms);
+      const double rcond = ldlt.info() == Eigen::Success && ldlt.isPositive() ? ldlt.rcond() : 0.0;
+      r.rcond = std::isfinite(rcond) ? rcond : 0.0;
+      coef = s.cwiseProduct(ldlt.solve(s.cwiseProduct(rhs5)));
+      if (!(r.rcond >= options.min_rcond) || !coef.allFinite()) {
+        r.status = FitStatus::kIllConditioned;
+        r.iterations = it;
+        return r;
+      }
     }
 
     fit.t1 = t1;
@@ -376,6 +481,11 @@ FitResult fit_paraboloid(const Vec3& x0, const Vec3* pts, int n, const Vec3& nor
     fit.c = coef(2) * inv_h;
     fit.d = coef(3);
     fit.e = coef(4);
+    fit.m = m_scaled * inv_h;
+    fit.c30 = cubic_scaled(0) * inv_h * inv_h;
+    fit.c21 = cubic_scaled(1) * inv_h * inv_h;
+    fit.c12 = cubic_scaled(2) * inv_h * inv_h;
+    fit.c03 = cubic_scaled(3) * inv_h * inv_h;
     if (std::max(std::abs(fit.d), std::abs(fit.e)) < options.slope_tol) {
       converged = true;
       break;
@@ -417,6 +527,7 @@ FitResult fit_paraboloid(const Vec3& x0, const Vec3* pts, int n, const Vec3& nor
   static_cast<SurfaceCurvature&>(r) = fit_curvature(fit, 0, 0);
   r.iterations = it;
   r.status = converged ? FitStatus::kOk : FitStatus::kNotConverged;
+  r.quadric = use_quadric;
   return r;
 }
 
@@ -437,10 +548,9 @@ Projection project_onto_fit(const LocalFit& f, const Vec3& p, const ProjectOptio
   int it = 0;
   while (!converged && it < options.max_iterations && std::isfinite(u) && std::isfinite(v)) {
     ++it;
-    const double dw = height(u, v) - q.z();
-    double wu, wv, wuu, wuv, wvv;
-    height_slope(f, u, v, wu, wv);
-    height_hessian(f, u, v, wuu, wuv, wvv);
+    const Jet jet = height_jet(f, u, v);
+    const double dw = jet.w - q.z();
+    const double wu = jet.wu, wv = jet.wv, wuu = jet.wuu, wuv = jet.wuv, wvv = jet.wvv;
     const Vec2 g(u - q.x() + dw * wu, v - q.y() + dw * wv);
     Mat2 H;
     H << 1 + wu * wu + dw * wuu, wu * wv + dw * wuv,  //

@@ -60,11 +60,30 @@ struct FitOptions {
   /// error by more than that, so that compute_vertex_geometry moves them to
   /// the two-ring fit.
   double min_rcond = 1e-4;
+  /// Also fit the coefficient m of the osculating-quadric term: the height
+  /// solves w = F + m w^2, F the paraboloid above (docs/geometry.md,
+  /// "Quadric term"). Exact for spheres, and for any quadric of revolution
+  /// at its axis (the tips of spheroids), where the paraboloid alone misses
+  /// the quartic part and overestimates the curvature by about
+  /// (kappa r)^2 / 4 at ring radius r. It needs points at two or more
+  /// distances from the node (the first and second rings); where they do
+  /// not determine m (a flat patch, a ring at one radius) or the term would
+  /// exceed half the paraboloid's height at a point, the fit is the plain
+  /// paraboloid (m = 0).
+  bool quadric = false;
+  /// The quadric fit is kept only where the points resolve the surface:
+  /// kappa h <= this, kappa the fit's largest |principal curvature| and h
+  /// the RMS distance of the points (the two rings of a coarse mesh on a
+  /// strongly curved surface span beyond what the model describes).
+  double quadric_max_kappa_h = 0.5;
 };
 
 /// The fitted surface: frame, origin and coefficients of
-/// w(u, v) = a u^2 + b u v + c v^2 + d u + e v, where a point with local
-/// coordinates (u, v, w) is origin + u t1 + v t2 + w n. The frame is
+/// F(u, v) = a u^2 + b u v + c v^2 + d u + e v (+ the cubic terms), and the
+/// height w(u, v) = F for m = 0, else the root of w = F + m w^2 nearest F,
+/// w = 2 F / (1 + sqrt(1 - 4 m F)) (continued linearly in F where
+/// 1 - 4 m F < 1/4, so that w is defined and C1 everywhere). A point with
+/// local coordinates (u, v, w) is origin + u t1 + v t2 + w n. The frame is
 /// right-handed (t1 x t2 = n) and n is the frame of the final fit, so d and e
 /// are below the slope tolerance when the fit converged.
 struct LocalFit {
@@ -76,6 +95,9 @@ struct LocalFit {
   /// Cubic terms c30 u^3 + c21 u^2 v + c12 u v^2 + c03 v^3 (add_cubic_terms;
   /// 0 for a plain paraboloid). They do not change the curvature at the node.
   double c30 = 0, c21 = 0, c12 = 0, c03 = 0;
+  /// Quadric term (FitOptions::quadric; 0 for a plain paraboloid). It does
+  /// not change the curvature at the node. A sphere of radius R: m = 1/(2R).
+  double m = 0;
 
   /// Local coordinates (u, v, w) of a global point.
   Eigen::Vector3d to_local(const Eigen::Vector3d& p) const;
@@ -102,6 +124,7 @@ struct FitResult : SurfaceCurvature {
   LocalFit fit;             ///< the final fit (valid when ok() or kNotConverged)
   double rcond = 0;         ///< see FitOptions::min_rcond (of the last solve)
   double rms_residual = 0;  ///< weighted RMS of the height residuals (length)
+  bool quadric = false;     ///< the quadric term was fitted (FitOptions::quadric)
 
   bool ok() const { return status == FitStatus::kOk; }
 };

@@ -70,7 +70,8 @@ FitResult fit_vertex(const SurfaceMesh& mesh, index_t v, const GeometryOptions& 
 
   // One ring: the paper's representation (it requires Nc >= 5, A.1.2).
   FitResult one;
-  const bool tried_one = !options.always_two_rings && n1 >= 5;
+  // The quadric term needs points at two distances (parabolic_fit.hpp).
+  const bool tried_one = !options.always_two_rings && !options.fit.quadric && n1 >= 5;
   if (tried_one) {
     one = fit_paraboloid(x0, work.points.data(), n1, guess, options.fit);
     if (one.ok()) {
@@ -86,6 +87,25 @@ FitResult fit_vertex(const SurfaceMesh& mesh, index_t v, const GeometryOptions& 
     work.points.push_back(mesh.position(work.ids[i]));
   FitResult two = fit_paraboloid(x0, work.points.data(), static_cast<int>(work.points.size()),
                                  guess, options.fit);
+  if (options.fit.quadric && n1 >= 5) {
+    // The quadric fit stands where it agrees with the paper's one-ring
+    // paraboloid to within what the paraboloid's own error allows (normals
+    // 0.1 rad, principal curvatures 20 % of the largest): on a resolved
+    // smooth surface they differ by O(h^2), on scrambled or under-resolved
+    // rings (remesh_repair_test) they need not. Else the one ring.
+    FitOptions plain = options.fit;
+    plain.quadric = false;
+    one = fit_paraboloid(x0, work.points.data(), n1, guess, plain);
+    const double kscale = std::max(std::abs(one.kmin), std::abs(one.kmax));
+    const bool agree = two.quadric && two.ok() && one.ok() &&
+                       two.normal.dot(one.normal) > std::cos(0.02) &&
+                       std::abs(two.kmin - one.kmin) <= 0.05 * kscale &&
+                       std::abs(two.kmax - one.kmax) <= 0.05 * kscale;
+    if (!agree && rank(one.status) <= rank(two.status)) {
+      if (rings_used) *rings_used = 1;
+      return one;
+    }
+  }
   if (!tried_one || rank(two.status) < rank(one.status)) {
     if (rings_used) *rings_used = 2;
     return two;

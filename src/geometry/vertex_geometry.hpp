@@ -27,6 +27,7 @@
 namespace asmesh {
 
 struct GeometryOptions {
+  /// With fit.quadric every node is fitted from its first and second rings.
   FitOptions fit;
   /// Fit every node from its first and second rings (default: one ring,
   /// second ring only where needed; see the header comment).
@@ -45,6 +46,12 @@ struct GeometryOptions {
   /// normal-velocity stepping: docs/remesher.md, "Tip blunting".
   bool cubic_normal = false;
 };
+
+/// `options` with the quadric term on (FitOptions::quadric; two rings).
+inline GeometryOptions with_quadric_term(GeometryOptions options) {
+  options.fit.quadric = true;
+  return options;
+}
 
 /// `options` with the cubic terms on (GeometryOptions::cubic).
 inline GeometryOptions with_cubic_terms(GeometryOptions options) {

@@ -27,10 +27,9 @@ Vec3 barycentric(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
 }  // namespace
 
 FrozenSurface::FrozenSurface(const SurfaceMesh& mesh, const GeometryOptions& options)
-    // The fits carry the cubic terms (geometry/vertex_geometry.hpp,
-    // GeometryOptions::cubic): relaxed and added nodes land between the input's
-    // nodes, where a paraboloid misses a varying curvature and repeated
-    // restructuring blunts tips (docs/remesher.md, "Tip blunting").
+    // Relaxed and added nodes land between the input's nodes, where the
+    // paraboloid misses the surface's quartic (and cubic) part: the fits of
+    // frozen_surface_geometry() carry them where the rings resolve them.
     : mesh_(mesh), geo_(compute_vertex_geometry(mesh_, options)) {
   const index_t n = mesh_.vertex_slots();
   kappa_.resize(n);

@@ -27,25 +27,33 @@ namespace asmesh {
 
 /// Where a point lies on the frozen mesh.
 struct SurfaceLocation {
-  index_t face = kInvalid;        ///< frozen triangle
-  Vec3 bary = Vec3::Zero();       ///< barycentric weights (>= 0, sum 1) of its corners 0, 1, 2
-  index_t vertex = kInvalid;      ///< nearest frozen vertex (the next hint)
+  index_t face = kInvalid;    ///< frozen triangle
+  Vec3 bary = Vec3::Zero();   ///< barycentric weights (>= 0, sum 1) of its corners 0, 1, 2
+  index_t vertex = kInvalid;  ///< nearest frozen vertex (the next hint)
 };
 
 /// A point of the smooth surface with what is interpolated there.
 struct SurfacePoint {
   Vec3 point = Vec3::Zero();
-  Vec3 normal = Vec3::UnitZ();    ///< unit, outward (blend of the fits' normals)
+  Vec3 normal = Vec3::UnitZ();  ///< unit, outward (blend of the fits' normals)
   SurfaceLocation loc;
-  double rho0 = 0;                ///< optimal node density, eq. (14), interpolated
-  double kappa = 0;               ///< max |principal curvature|, interpolated
+  double rho0 = 0;   ///< optimal node density, eq. (14), interpolated
+  double kappa = 0;  ///< max |principal curvature|, interpolated
 };
+
+/// The fits of the frozen surface by default: the paper's one-ring
+/// paraboloids. with_quadric_term() makes the restructuring history
+/// independent on spheres (levels 2 and 4 at alpha 0.2: 371 and 366 nodes,
+/// against 382 and 364), but in a strain cycle it drifted the volume more
+/// (docs/remesher.md, "Quadric fits"), so it is not the default yet.
+inline GeometryOptions frozen_surface_geometry() { return GeometryOptions{}; }
 
 class FrozenSurface {
  public:
   /// Copies `mesh` (which must be compact) and fits every node. Throws
   /// Error(ASM_E_INVALID_MESH) naming the first node whose fit fails.
-  explicit FrozenSurface(const SurfaceMesh& mesh, const GeometryOptions& options = {});
+  explicit FrozenSurface(const SurfaceMesh& mesh,
+                         const GeometryOptions& options = frozen_surface_geometry());
 
   const SurfaceMesh& mesh() const { return mesh_; }
   const VertexGeometry& geometry() const { return geo_; }

@@ -245,7 +245,7 @@ RestructureReport restructure(SurfaceMesh& mesh, const Params& params,
     for (index_t v = 0; v < work.vertex_slots(); ++v) kept[v] = static_cast<index_t>(f.values[v]);
     work.fields().pop_back();
   }
-  FrozenSurface frozen(work);
+  FrozenSurface frozen(work, tuning.geometry);
 
   // Length scale and rho0 on the frozen nodes, once per call (eq. 5-8, 14).
   std::vector<double> user_L;

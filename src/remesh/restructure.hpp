@@ -48,6 +48,8 @@ struct PassTrace {
 /// Internal knobs (defaults are the documented choices; tests and benchmarks
 /// may vary them).
 struct RestructureTuning {
+  /// The fits of the frozen surface (geometry/vertex_geometry.hpp).
+  GeometryOptions geometry = frozen_surface_geometry();
   TopologyOptions topology;
   ReconnectOptions reconnect;
   int global_relax_iterations = 50;  ///< cap per pass

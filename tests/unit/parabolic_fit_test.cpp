@@ -457,3 +457,72 @@ TEST(ProjectOntoFit, DisplacedPointOffSphere) {
 
 }  // namespace
 }  // namespace asmesh
+
+namespace asmesh {
+namespace {
+
+// FitOptions::quadric. At the pole of a spheroid x^2/A^2 + y^2/A^2 +
+// (z + C)^2/C^2 = 1 the surface is exactly w = F - w^2 / (2C) with F =
+// -(C / 2A^2)(u^2 + v^2): the fit recovers kappa = C / A^2 and m = -1/(2C)
+// to round-off from two rings, in a rotated frame and from a tilted guess,
+// where the paraboloid's curvature is off by O((kappa r)^2).
+TEST(QuadricFit, ExactAtTheTipOfAProlateSpheroid) {
+  const double A = 0.5, C = 2.0, kappa = C / (A * A);  // the tip of a 1:1:4 drop
+  const Matrix3d R = test_rotation();
+  const Vector3d x0(0.3, -0.2, 0.1);
+  std::vector<Vector3d> pts;
+  for (const Eigen::Vector2d& uv : sample_uv(6, 0.02, 0.2, 12)) {
+    const double r2 = uv.squaredNorm();
+    // The cap at the origin of the spheroid centred at -C n (outward normal +n).
+    const double z = -(C - C * std::sqrt(1 - r2 / (A * A)));
+    pts.push_back(x0 + R * Vector3d(uv.x(), uv.y(), z));
+  }
+  const Vector3d n = R.col(2);
+  FitOptions o;
+  o.quadric = true;
+  const FitResult q =
+      fit_paraboloid(x0, pts.data(), static_cast<int>(pts.size()), n + 0.05 * R.col(0), o);
+  ASSERT_TRUE(q.ok()) << to_string(q.status);
+  EXPECT_TRUE(q.quadric);
+  EXPECT_NEAR(q.kmin, kappa, 1e-9 * kappa);
+  EXPECT_NEAR(q.kmax, kappa, 1e-9 * kappa);
+  EXPECT_NEAR(q.fit.m, -1 / (2 * C), 1e-8);
+  EXPECT_LT((q.normal - n).norm(), 1e-10);
+  const FitResult p = fit_paraboloid(x0, pts.data(), static_cast<int>(pts.size()), n);
+  ASSERT_TRUE(p.ok());
+  EXPECT_FALSE(p.quadric);
+  EXPECT_GT(std::abs(p.kmax - kappa), 1e-3 * kappa);  // what the term corrects
+  // The fitted surface is the spheroid: a point off it projects onto it.
+  const Vector3d off = x0 + R * Vector3d(0.02, -0.01, 0.01);
+  const Projection pr = project_onto_fit(q.fit, off);
+  ASSERT_TRUE(pr.closest);
+  const Vector3d l = R.transpose() * (pr.point - x0);
+  EXPECT_NEAR((l.x() * l.x() + l.y() * l.y()) / (A * A) + (l.z() + C) * (l.z() + C) / (C * C), 1,
+              1e-12);
+}
+
+// Where the points do not determine m the fit is the paraboloid: a plane
+// (the z^2 column vanishes) and a single ring on a sphere (z^2 is a
+// multiple of u^2 + v^2 there).
+TEST(QuadricFit, FallsBackToTheParaboloid) {
+  FitOptions o;
+  o.quadric = true;
+  std::vector<Vector3d> plane;
+  for (const Eigen::Vector2d& uv : sample_uv(6, 0.1, 0.1, 12))
+    plane.emplace_back(uv.x(), uv.y(), 0);
+  const FitResult f = fit_paraboloid(Vector3d::Zero(), plane.data(), 18, Vector3d::UnitZ(), o);
+  ASSERT_TRUE(f.ok());
+  EXPECT_FALSE(f.quadric);
+  EXPECT_EQ(f.fit.m, 0.0);
+  EXPECT_NEAR(f.kmax, 0, 1e-12);
+  std::vector<Vector3d> ring;
+  for (const Eigen::Vector2d& uv : sample_uv(6, 0.2, 0.3))
+    ring.emplace_back(uv.x(), uv.y(), 1 - std::sqrt(1 - uv.squaredNorm()));
+  const FitResult s = fit_paraboloid(Vector3d::Zero(), ring.data(), 6, Vector3d::UnitZ(), o);
+  ASSERT_TRUE(s.ok());
+  EXPECT_FALSE(s.quadric);
+  EXPECT_EQ(s.fit.m, 0.0);
+}
+
+}  // namespace
+}  // namespace asmesh

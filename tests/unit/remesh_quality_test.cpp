@@ -68,7 +68,8 @@ TEST(RemeshHistory, JitteredStartGivesTheSameMesh) {
   const RestructureReport rb = restructure(b, test::params(0.2));
   const test::Quality qa = test::quality(a, 0.2), qb = test::quality(b, 0.2);
   EXPECT_NEAR(a.vertex_count(), b.vertex_count(), 0.03 * a.vertex_count())
-      << test::describe(ra) << "\n" << test::describe(rb);
+      << test::describe(ra) << "\n"
+      << test::describe(rb);
   EXPECT_NEAR(qa.mean_ratio, qb.mean_ratio, 0.02) << test::describe(qa) << test::describe(qb);
   EXPECT_NEAR(qa.std_ratio, qb.std_ratio, 0.02) << test::describe(qa) << test::describe(qb);
   EXPECT_NEAR(qa.frac_nc_5_7, qb.frac_nc_5_7, 0.02);
@@ -84,9 +85,36 @@ TEST(RemeshHistory, Level3AndLevel4Agree) {
   const RestructureReport ra = restructure(a, test::params(0.2));
   const RestructureReport rb = restructure(b, test::params(0.2));
   EXPECT_NEAR(a.vertex_count(), b.vertex_count(), 0.03 * b.vertex_count())
-      << test::describe(ra) << "\n" << test::describe(rb);
+      << test::describe(ra) << "\n"
+      << test::describe(rb);
   const test::Quality qa = test::quality(a, 0.2), qb = test::quality(b, 0.2);
   EXPECT_NEAR(qa.mean_ratio, qb.mean_ratio, 0.02) << test::describe(qa) << test::describe(qb);
+  EXPECT_NEAR(qa.std_ratio, qb.std_ratio, 0.02) << test::describe(qa) << test::describe(qb);
+}
+
+// Levels 2 and 4 with the paper's one-ring fits differ by ~5 % (382 / 364,
+// docs/remesher.md): L1 (eq. 6) comes from the input's curvature fits, 2.4 %
+// high on the 162-node sphere. The quadric fits (with_quadric_term) are
+// exact on a sphere, and the two agree within the 3 %.
+TEST(RemeshHistory, QuadricFitsMakeLevel2AndLevel4Agree) {
+  RestructureTuning tuning;
+  tuning.geometry = with_quadric_term(tuning.geometry);
+  SurfaceMesh a = make_sphere(2, 1.0, Vec3::Zero());
+  SurfaceMesh b = make_sphere(4, 1.0, Vec3::Zero());
+  RestructureReport ra, rb;
+  ra = restructure(a, test::params(0.2), {}, tuning, &ra);
+  rb = restructure(b, test::params(0.2), {}, tuning, &rb);
+  EXPECT_NEAR(a.vertex_count(), b.vertex_count(), 0.03 * b.vertex_count())
+      << test::describe(ra) << "\n"
+      << test::describe(rb);
+  // Both targets are the exact sphere's integral of rho0 (c0 / alpha^2 *
+  // 4 pi over the polyhedron's area), within the polyhedra's area error.
+  const double exact = 2 / std::sqrt(3.0) / (0.2 * 0.2) * 4 * M_PI;
+  EXPECT_NEAR(ra.target_nodes_out, exact, 0.02 * exact) << test::describe(ra);
+  EXPECT_NEAR(rb.target_nodes_out, exact, 0.02 * exact) << test::describe(rb);
+  expect_quality(a, ra, 0.2);
+  expect_quality(b, rb, 0.2);
+  const test::Quality qa = test::quality(a, 0.2), qb = test::quality(b, 0.2);
   EXPECT_NEAR(qa.std_ratio, qb.std_ratio, 0.02) << test::describe(qa) << test::describe(qb);
 }
 
@@ -121,7 +149,8 @@ TEST(RemeshParams, BadUserLengthLeavesTheMeshUnchanged) {
   for (double bad : {std::nan(""), 0.0, -1.0}) {
     SurfaceMesh m = orig;
     RestructureInputs in;
-    in.user_L.assign(static_cast<std::size_t>(m.vertex_slots()), std::numeric_limits<double>::infinity());
+    in.user_L.assign(static_cast<std::size_t>(m.vertex_slots()),
+                     std::numeric_limits<double>::infinity());
     in.user_L[17] = bad;
     try {
       restructure(m, test::params(0.2), in);

@@ -391,3 +391,51 @@ TEST(VertexGeometry, ProjectionOfDisplacedPoints) {
 
 }  // namespace
 }  // namespace asmesh
+
+namespace asmesh {
+namespace {
+
+// The quadric term (FitOptions::quadric, two rings, where it agrees with the
+// one ring; docs/geometry.md, "Quadric term") against the paper's one-ring
+// paraboloid, on the sphere and three ellipsoids, levels 1-5, both against
+// the analytic surfaces. Prints the table of docs/geometry.md.
+TEST(VertexGeometry, QuadricTermAccuracy) {
+  const Vec3 shapes[] = {Vec3(1, 1, 1), Vec3(1, 1, 2), Vec3(1, 0.8, 0.5), Vec3(1, 1, 4)};
+  for (const Vec3& abc : shapes) {
+    Errors plain[6], quadric[6];
+    for (int variant = 0; variant < 2; ++variant) {
+      const GeometryOptions o = variant == 0 ? GeometryOptions{} : with_quadric_term({});
+      char title[128];
+      std::snprintf(title, sizeof title, "%s, ellipsoid %.2g x %.2g x %.2g",
+                    variant == 0 ? "one ring" : "quadric", abc.x(), abc.y(), abc.z());
+      print_header(title);
+      Errors* out = variant == 0 ? plain : quadric;
+      for (int level = 1; level <= 5; ++level) {
+        const SurfaceMesh m = make_ellipsoid(level, abc, Vec3::Zero());
+        const VertexGeometry g = compute_vertex_geometry(m, o);
+        out[level] = measure_ellipsoid(m, abc, g);
+        print_row(level, m.vertex_count(), out[level],
+                  level > 1 ? order(out[level - 1].curvature.max, out[level].curvature.max) : 0);
+      }
+    }
+    const bool sphere = abc == Vec3(1, 1, 1);
+    for (int level = 2; level <= 5; ++level) {
+      EXPECT_LE(quadric[level].not_ok, plain[level].not_ok) << abc.transpose() << " " << level;
+      if (sphere) {
+        // Exact on a sphere (the one ring: 2.7e-2 .. 4.3e-4).
+        EXPECT_LT(quadric[level].curvature.max, 1e-11) << "level " << level;
+        EXPECT_LT(quadric[level].projection.max, 1e-13) << "level " << level;
+      } else if (level >= 4) {
+        // Resolved ellipsoids: third-order normals and placement (measured
+        // ratios 0.03-0.12 and 0.07-0.26 against the one ring).
+        EXPECT_LT(quadric[level].normal.max, 0.2 * plain[level].normal.max)
+            << abc.transpose() << " level " << level;
+        EXPECT_LT(quadric[level].projection.max, 0.5 * plain[level].projection.max)
+            << abc.transpose() << " level " << level;
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace asmesh
