@@ -10,7 +10,7 @@
 // Prints one line per run: nodes, target, quality, timing. Environment:
 // BENCH_TRACE=1 prints every pass, BENCH_PASSES caps the passes,
 // BENCH_BULK_RELAX sets RestructureTuning::bulk_relax_iterations;
-// BENCH_QUADRIC gives the frozen surface the quadric fits (with_quadric_term).
+// BENCH_PLAIN_FITS gives the frozen surface the paper's one-ring paraboloids.
 #include <omp.h>
 
 #include <cmath>
@@ -70,7 +70,7 @@ void run(const char* name, SurfaceMesh m, double alpha, double c2 = 0) {
   RestructureReport r;
   RestructureTuning tuning;
   if (const char* b = std::getenv("BENCH_BULK_RELAX")) tuning.bulk_relax_iterations = std::atoi(b);
-  if (std::getenv("BENCH_QUADRIC")) tuning.geometry = with_quadric_term(tuning.geometry);
+  if (std::getenv("BENCH_PLAIN_FITS")) tuning.geometry = GeometryOptions{};
   if (std::getenv("BENCH_TRACE"))
     tuning.on_pass = [](const PassTrace& t) {
       std::printf(

@@ -96,7 +96,8 @@ struct LocalFit {
   /// 0 for a plain paraboloid). They do not change the curvature at the node.
   double c30 = 0, c21 = 0, c12 = 0, c03 = 0;
   /// Quadric term (FitOptions::quadric; 0 for a plain paraboloid). It does
-  /// not change the curvature at the node. A sphere of radius R: m = 1/(2R).
+  /// not change the curvature at the node. A sphere of radius R with its
+  /// outward normal: m = -1/(2R).
   double m = 0;
 
   /// Local coordinates (u, v, w) of a global point.

@@ -41,12 +41,15 @@ struct SurfacePoint {
   double kappa = 0;  ///< max |principal curvature|, interpolated
 };
 
-/// The fits of the frozen surface by default: the paper's one-ring
-/// paraboloids. with_quadric_term() makes the restructuring history
-/// independent on spheres (levels 2 and 4 at alpha 0.2: 371 and 366 nodes,
-/// against 382 and 364), but in a strain cycle it drifted the volume more
-/// (docs/remesher.md, "Quadric fits"), so it is not the default yet.
-inline GeometryOptions frozen_surface_geometry() { return GeometryOptions{}; }
+/// The fits of the frozen surface by default: the quadric fits
+/// (with_quadric_term: two rings, exact on spheres and at spheroid tips,
+/// third-order normals and placement; the one-ring paraboloid where the
+/// rings do not resolve the surface). With the paper's one-ring paraboloids
+/// instead, restructuring was neither history independent (sphere levels 2
+/// and 4 at alpha 0.2: 382 / 364 nodes) nor idempotent (161 -> 163 on a
+/// second call) to the 3 % / 1 %, from their 2.4 % curvature bias
+/// at 162 nodes (docs/remesher.md, "Quadric fits").
+inline GeometryOptions frozen_surface_geometry() { return with_quadric_term(GeometryOptions{}); }
 
 class FrozenSurface {
  public:

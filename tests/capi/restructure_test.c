@@ -638,15 +638,15 @@ static void test_geometry_sphere_radius_2(void** state) {
 
   /* L = min(L0, L1) (eq. 5): L0 the polyhedron's volume-equivalent radius
    * (just below R), L1 = 1 / sqrt((kmin^2 + kmax^2) / 2) (eq. 6) from the
-   * fitted curvatures, ~R to the fits' accuracy (0.7 % at level 3). */
+   * remesher's fits, which are exact on a sphere (the quadric fits), so
+   * L1 = R and L = L0 at every node. (The curvatures above are the solver's
+   * one-ring fits, 0.7 % off at level 3.) */
   TU_OK(asm_mesh_volume(&vol, m, 0));
   L0 = cbrt(3.0 * vol / (4.0 * PI));
+  assert_true(L0 < R && L0 > 0.99 * R);
   TU_OK(asm_mesh_geometry(L, nv, m, NULL, ASM_GEOMETRY_LENGTH_SCALE));
-  for (i = 0; i < nv; ++i) {
-    const double L1 = 1.0 / sqrt(0.5 * (k[2 * i] * k[2 * i] + k[2 * i + 1] * k[2 * i + 1]));
-    assert_true(fabs(L[i] / fmin(L0, L1) - 1) < 1e-12);
-    assert_true(fabs(L[i] - R) < 0.01 * R);
-  }
+  for (i = 0; i < nv; ++i)
+    if (fabs(L[i] / L0 - 1) > 1e-12) fail_msg("L at %zu is %.17g, L0 = %.17g", i, L[i], L0);
   /* rho0 = c0 / (alpha L)^2 with the default alpha 0.2. */
   TU_OK(asm_mesh_geometry(g, nv, m, NULL, ASM_GEOMETRY_DENSITY));
   for (i = 0; i < nv; ++i)

@@ -66,25 +66,26 @@ void check_quality(const char* scenario, const soak::Sample& s, const Quality& b
 
 // ---- strain cycle: 2 periods (500 steps), quality every 25 steps ----------
 //
-// The bounds come from three long runs (docs/reliability.md, "Long runs"):
+// The bounds come from long runs (docs/reliability.md, "Long runs"):
 // `bench_soak_restructure cycle 10000 250 25` (40 periods, quality probed
-// every 25 steps: 400 probes) of two states of the library on 2026-12-18
-// (A and B there), and 2000 steps (8 periods) of B built without
-// -march=native (round-off differs, so the run is another realization of
-// the same process; CI machines of another CPU give others again). Over
-// every phase of the cycle the worst of them: std l/l0 0.1378, l/l0
-// 0.6074..1.4935, min angle 27.28 deg, valence 5..9, 162..402 nodes. At the
+// every 25 steps: 400 probes) of the library with the quadric frozen-surface
+// fits (docs/remesher.md, "Quadric fits"), built with and without
+// -march=native (round-off differs, so each is another realization of the
+// same process; CI machines of another CPU give others again), 2026-12-18.
+// Over every phase of the cycle the worst of them: std l/l0 0.1377, l/l0
+// 0.6230..1.4989, min angle 28.20 deg, valence 5..9, 162..404 nodes. At the
 // period ends the volume and the shape drift (an open finding); the fastest
-// average drift, max over period ends k of (drift at k) / k, was 1.300e-3
-// per period in |V/V0 - 1|, 4.59e-3 in max | |x - c| - 1 | and 4.60e-3 in
-// |aspect - 1| (all at k <= 4, in the run without -march=native). The test
-// checks the drift at its last period end (k = 2) against k times those
-// rates (rounded outward in the last printed digit).
+// average drift, max over period ends k of (drift at k) / k, was 1.213e-3
+// per period in |V/V0 - 1| (at k = 40), 3.14e-3 in max | |x - c| - 1 | (k =
+// 1) and 5.917e-3 in |aspect - 1| (k = 2). The test checks the drift at its
+// last period end (k = 2) against k times those rates (rounded outward in
+// the last printed digit). (The one-ring fits before gave 1.300e-3, 4.59e-3
+// and 4.60e-3 over three realizations.)
 constexpr long kCycleSteps = 2 * soak::kCycleStepsPerPeriod;
-constexpr Quality kCycleQuality{0.15, 0.5, 2.0, 20.0, 5, 9, 422};  // 402 nodes in the runs
-constexpr double kCycleVolumePerPeriod = 1.301e-3;
-constexpr double kCycleSpherePerPeriod = 4.60e-3;
-constexpr double kCycleAspectPerPeriod = 4.61e-3;
+constexpr Quality kCycleQuality{0.15, 0.5, 2.0, 20.0, 5, 9, 424};  // 404 nodes in the runs
+constexpr double kCycleVolumePerPeriod = 1.214e-3;
+constexpr double kCycleSpherePerPeriod = 3.15e-3;
+constexpr double kCycleAspectPerPeriod = 5.92e-3;
 
 bool run_cycle() {
   long not_converged = 0;
@@ -124,7 +125,11 @@ bool run_cycle() {
 // call converged. The fixed points differ between them (A: 405 nodes, min angle 33.13 deg, l/l0
 // 0.7200..1.3690; B: 409, 31.13, 0.7401..1.3996; B without -march=native: 408, 30.95,
 // 0.6681..1.3573); before the first call std l/l0 is at most 0.1184 and
-// |V/V0 - 1| stays below 4.211e-05. The test demands a fixed point from
+// |V/V0 - 1| stays below 4.211e-05 (one-ring frozen-surface fits). With the
+// quadric fits (`fixed 1000 100`, with and without -march=native,
+// 2026-12-18) the first call already reaches the fixed point (403 / 409
+// nodes, min angle 34.80 / 35.33 deg, l/l0 0.6910..1.3660 / 0.7180..1.3632,
+// V unchanged to the digits printed). The test demands a fixed point from
 // call 5 to 200, the quality specification, and that volume bound.
 constexpr long kFixedRepeats = 200;
 constexpr Quality kFixedQuality{0.15, 0.5, 2.0, 20.0, 5, 9, 431};  // 410 nodes in the runs
@@ -178,15 +183,19 @@ bool run_fixed() {
 // Long runs: `bench_soak_restructure drop 10000 25` (the run of `asmesh
 // simulate --flow shear --ca 0.3 --lambda 1 --alpha 0.2 --level 3 --threads
 // 1`, quality every 25 steps, 401 samples over t = 0 .. 76) of A and B, and
-// 2000 steps of B without -march=native. The worst of them: std l/l0 0.1159,
-// l/l0 0.6624..1.4357, min angle 30.12 deg, valence 5..8, 369..584 nodes,
-// |V/V0 - 1| (polyhedral, against the restructured sphere) 2.950e-3; every
-// restructuring converged. The worst values come from the transient (t < 8),
-// which the short run covers in part; the steady state after t = 16 stays
-// inside them. The volume bound: that value rounded outward.
+// 2000 steps of B without -march=native, all with the one-ring
+// frozen-surface fits; with the quadric fits (docs/remesher.md), `drop 2000
+// 25` with and without -march=native (81 samples each, t = 0 .. 16). The
+// worst of them: std l/l0 0.1159, l/l0 0.6305..1.4357, min angle 30.12 deg,
+// valence 5..9, 367..584 nodes, |V/V0 - 1| (polyhedral, against the
+// restructured sphere) 3.169e-3 (quadric, without -march=native; 2.950e-3
+// with the one ring); every restructuring converged. The worst values come
+// from the transient (t < 8), which the short run covers in part; the steady
+// state after t = 16 stays inside them. The volume bound: that value rounded
+// outward.
 constexpr long kDropSteps = 300;
 constexpr Quality kDropQuality{0.15, 0.5, 2.0, 20.0, 5, 9, 613};  // 584 nodes in the runs
-constexpr double kDropVolume = 2.951e-3;
+constexpr double kDropVolume = 3.170e-3;
 
 bool run_drop() {
   long not_converged = 0;

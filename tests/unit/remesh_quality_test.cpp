@@ -92,23 +92,20 @@ TEST(RemeshHistory, Level3AndLevel4Agree) {
   EXPECT_NEAR(qa.std_ratio, qb.std_ratio, 0.02) << test::describe(qa) << test::describe(qb);
 }
 
-// Levels 2 and 4 with the paper's one-ring fits differ by ~5 % (382 / 364,
-// docs/remesher.md): L1 (eq. 6) comes from the input's curvature fits, 2.4 %
-// high on the 162-node sphere. The quadric fits (with_quadric_term) are
-// exact on a sphere, and the two agree within the issue's 3 %.
-TEST(RemeshHistory, QuadricFitsMakeLevel2AndLevel4Agree) {
-  RestructureTuning tuning;
-  tuning.geometry = with_quadric_term(tuning.geometry);
+// Levels 2 and 4 with the paper's one-ring fits differed by ~5 % (382 / 364,
+// docs/remesher.md "Quadric fits"): L1 (eq. 6) came from the input's
+// curvature fits, 2.4 % high on the 162-node sphere. The frozen surface's
+// quadric fits are exact on a sphere, and the two agree within the issue's
+// 3 %; both targets are the exact sphere's integral of rho0, c0 / alpha^2 *
+// 4 pi, within the polyhedra's area error.
+TEST(RemeshHistory, Level2AndLevel4Agree) {
   SurfaceMesh a = make_sphere(2, 1.0, Vec3::Zero());
   SurfaceMesh b = make_sphere(4, 1.0, Vec3::Zero());
   RestructureReport ra, rb;
-  ra = restructure(a, test::params(0.2), {}, tuning, &ra);
-  rb = restructure(b, test::params(0.2), {}, tuning, &rb);
+  ra = restructure(a, test::params(0.2), {}, {}, &ra);
+  rb = restructure(b, test::params(0.2), {}, {}, &rb);
   EXPECT_NEAR(a.vertex_count(), b.vertex_count(), 0.03 * b.vertex_count())
-      << test::describe(ra) << "\n"
-      << test::describe(rb);
-  // Both targets are the exact sphere's integral of rho0 (c0 / alpha^2 *
-  // 4 pi over the polyhedron's area), within the polyhedra's area error.
+      << test::describe(ra) << "\n" << test::describe(rb);
   const double exact = 2 / std::sqrt(3.0) / (0.2 * 0.2) * 4 * M_PI;
   EXPECT_NEAR(ra.target_nodes_out, exact, 0.02 * exact) << test::describe(ra);
   EXPECT_NEAR(rb.target_nodes_out, exact, 0.02 * exact) << test::describe(rb);
@@ -116,6 +113,25 @@ TEST(RemeshHistory, QuadricFitsMakeLevel2AndLevel4Agree) {
   expect_quality(b, rb, 0.2);
   const test::Quality qa = test::quality(a, 0.2), qb = test::quality(b, 0.2);
   EXPECT_NEAR(qa.std_ratio, qb.std_ratio, 0.02) << test::describe(qa) << test::describe(qb);
+}
+
+// "Restructuring an already restructured mesh changes little: under 1 % of
+// nodes added or removed" -- the cases the one-ring fits failed (level 4 at
+// alpha 0.3: +3 -1 of 161; level 2 at 0.2: -9 of 382).
+TEST(RemeshHistory, SecondCallChangesUnderOnePercent) {
+  const struct {
+    int level;
+    double alpha;
+  } cases[] = {{4, 0.3}, {2, 0.2}, {3, 0.3}, {4, 0.2}};
+  for (const auto& c : cases) {
+    SurfaceMesh m = make_sphere(c.level, 1.0, Vec3::Zero());
+    RestructureReport r1, r2;
+    r1 = restructure(m, test::params(c.alpha), {}, {}, &r1);
+    r2 = restructure(m, test::params(c.alpha), {}, {}, &r2);
+    EXPECT_TRUE(r2.converged) << test::describe(r2);
+    EXPECT_LT(r2.added + r2.removed, 0.01 * r1.nodes_out)
+        << "level " << c.level << " alpha " << c.alpha << ": " << test::describe(r2);
+  }
 }
 
 // N ~ integral of rho0 dS (Sec. 2.1), within 10 %.
