@@ -105,7 +105,8 @@ TEST(RemeshHistory, Level2AndLevel4Agree) {
   ra = restructure(a, test::params(0.2), {}, {}, &ra);
   rb = restructure(b, test::params(0.2), {}, {}, &rb);
   EXPECT_NEAR(a.vertex_count(), b.vertex_count(), 0.03 * b.vertex_count())
-      << test::describe(ra) << "\n" << test::describe(rb);
+      << test::describe(ra) << "\n"
+      << test::describe(rb);
   const double exact = 2 / std::sqrt(3.0) / (0.2 * 0.2) * 4 * M_PI;
   EXPECT_NEAR(ra.target_nodes_out, exact, 0.02 * exact) << test::describe(ra);
   EXPECT_NEAR(rb.target_nodes_out, exact, 0.02 * exact) << test::describe(rb);
