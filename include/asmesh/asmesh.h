@@ -438,8 +438,9 @@ ASM_API void asm_series_destroy(asm_series *series);
  * User length-scale callback: one of the L_k of eq. (5), L = min(L0, L1, L2,
  * user ...). Called with the mesh's n current vertices: positions xyz
  * (3 n), unit outward normals (3 n) and principal curvatures (2 n: kmin, kmax
- * per vertex) from the local parabolic fits (the values asm_mesh_geometry
- * gives for ASM_GEOMETRY_NORMALS / _CURVATURES; at a vertex whose fit fails,
+ * per vertex) from the library's local surface fits (docs/geometry.md; the
+ * values asm_mesh_geometry gives for ASM_GEOMETRY_NORMALS / _CURVATURES; at
+ * a vertex whose fit fails,
  * the area-weighted normal and curvatures 0); `mesh` may be read with the
  * const asm_mesh_* functions (e.g. asm_mesh_field_get for a membrane-strain
  * or surfactant field), never modified. Writes n lengths into out_length,

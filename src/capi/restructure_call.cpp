@@ -68,7 +68,7 @@ class WarmVelocityCarrier {
 HostGeometry host_geometry(const SurfaceMesh& m) {
   const index_t n = m.vertex_slots();
   const std::size_t un = static_cast<std::size_t>(n);
-  const VertexGeometry g = compute_vertex_geometry(m);
+  const VertexGeometry g = compute_vertex_geometry(m, surface_geometry());
   HostGeometry h;
   h.xyz.assign(3 * un, 0.0);
   h.normals.assign(3 * un, 0.0);

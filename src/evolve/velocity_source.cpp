@@ -18,7 +18,7 @@ bool all_finite(const Eigen::Matrix3d& m) { return m.allFinite(); }
 }  // namespace
 
 const VertexGeometry& GeometryCache::get() {
-  if (!geo_) geo_ = compute_vertex_geometry(mesh_);
+  if (!geo_) geo_ = compute_vertex_geometry(mesh_, surface_geometry());
   return *geo_;
 }
 

@@ -75,7 +75,7 @@ struct FitOptions {
   /// kappa h <= this, kappa the fit's largest |principal curvature| and h
   /// the RMS distance of the points (the two rings of a coarse mesh on a
   /// strongly curved surface span beyond what the model describes).
-  double quadric_max_kappa_h = 0.5;
+  double quadric_max_kappa_h = 1.0;
 };
 
 /// The fitted surface: frame, origin and coefficients of

@@ -53,6 +53,15 @@ inline GeometryOptions with_quadric_term(GeometryOptions options) {
   return options;
 }
 
+/// The library's surface representation: the fits behind the solver's
+/// normals and curvatures (eq. 18), the remesher's frozen surface and
+/// length scales, and asm_mesh_geometry. The quadric fits, exact on spheres
+/// and at spheroid tips, the paper's one-ring paraboloid where they do not
+/// resolve the surface (docs/geometry.md, "Quadric term"; the measured
+/// effect on the drops: docs/validation.md). compute_vertex_geometry's own
+/// default stays the one-ring paraboloid.
+inline GeometryOptions surface_geometry() { return with_quadric_term(GeometryOptions{}); }
+
 /// `options` with the cubic terms on (GeometryOptions::cubic).
 inline GeometryOptions with_cubic_terms(GeometryOptions options) {
   options.cubic = true;

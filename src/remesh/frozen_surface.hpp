@@ -41,15 +41,22 @@ struct SurfacePoint {
   double kappa = 0;  ///< max |principal curvature|, interpolated
 };
 
-/// The fits of the frozen surface by default: the quadric fits
-/// (with_quadric_term: two rings, exact on spheres and at spheroid tips,
-/// third-order normals and placement; the one-ring paraboloid where the
-/// rings do not resolve the surface). With the paper's one-ring paraboloids
-/// instead, restructuring was neither history independent (sphere levels 2
-/// and 4 at alpha 0.2: 382 / 364 nodes) nor idempotent (161 -> 163 on a
-/// second call) to the 3 % / 1 %, from their 2.4 % curvature bias
-/// at 162 nodes (docs/remesher.md, "Quadric fits").
-inline GeometryOptions frozen_surface_geometry() { return with_quadric_term(GeometryOptions{}); }
+/// The fits of the frozen surface by default: the library's
+/// surface_geometry() (the quadric fits: two rings, exact on spheres and at
+/// spheroid tips, third-order normals and placement; the one-ring
+/// paraboloid where the rings do not resolve the surface), kept only up to
+/// kappa h = 0.5 here. With the paper's one-ring paraboloids restructuring
+/// was neither history independent (sphere levels 2 and 4 at alpha 0.2:
+/// 382 / 364 nodes) nor idempotent (161 -> 163 on a second call) to the
+/// issue's 3 % / 1 %, from their 2.4 % curvature bias at 162 nodes; with
+/// the solver's limit kappa h = 1 the strain cycle of soak.short lost
+/// 0.26 % of its volume in the first period, against 0.02-0.07 % at 0.5
+/// (docs/remesher.md, "Quadric fits").
+inline GeometryOptions frozen_surface_geometry() {
+  GeometryOptions o = surface_geometry();
+  o.fit.quadric_max_kappa_h = 0.5;
+  return o;
+}
 
 class FrozenSurface {
  public:

@@ -183,19 +183,20 @@ bool run_fixed() {
 // Long runs: `bench_soak_restructure drop 10000 25` (the run of `asmesh
 // simulate --flow shear --ca 0.3 --lambda 1 --alpha 0.2 --level 3 --threads
 // 1`, quality every 25 steps, 401 samples over t = 0 .. 76) of A and B, and
-// 2000 steps of B without -march=native, all with the one-ring
-// frozen-surface fits; with the quadric fits (docs/remesher.md), `drop 2000
-// 25` with and without -march=native (81 samples each, t = 0 .. 16). The
-// worst of them: std l/l0 0.1159, l/l0 0.6305..1.4357, min angle 30.12 deg,
-// valence 5..9, 367..584 nodes, |V/V0 - 1| (polyhedral, against the
-// restructured sphere) 3.169e-3 (quadric, without -march=native; 2.950e-3
-// with the one ring); every restructuring converged. The worst values come
-// from the transient (t < 8), which the short run covers in part; the steady
-// state after t = 16 stays inside them. The volume bound: that value rounded
+// 2000 steps of B without -march=native, all with the one-ring fits; with
+// the quadric fits (docs/remesher.md, "Quadric fits"; the solver's and the
+// frozen surface's), `drop 2000 25` with and without -march=native (81
+// samples each, t = 0 .. 16). The worst of them: std l/l0 0.1159, l/l0
+// 0.6745..1.4579, min angle 29.64 deg, valence 5..8, 367..584 nodes,
+// |V/V0 - 1| (polyhedral, against the restructured sphere: it follows the
+// node count) 3.274e-3 (quadric, without -march=native; 2.950e-3 with the
+// one ring); every restructuring converged. The worst values come from the
+// transient (t < 8), which the short run covers in part; the steady state
+// after t = 16 stays inside them. The volume bound: that value rounded
 // outward.
 constexpr long kDropSteps = 300;
 constexpr Quality kDropQuality{0.15, 0.5, 2.0, 20.0, 5, 9, 613};  // 584 nodes in the runs
-constexpr double kDropVolume = 3.170e-3;
+constexpr double kDropVolume = 3.275e-3;
 
 bool run_drop() {
   long not_converged = 0;

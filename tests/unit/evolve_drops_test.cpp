@@ -91,12 +91,17 @@ Relaxation relax(int level, double eps, double lam, double dt, int steps) {
 
 }  // namespace
 
-TEST(EvolveDrops, SphereAtRestHasSpeedsOfOrderOneOverN) {
-  // Exact: u = 0 for every lambda. The fitted curvatures are second order
-  // (docs/geometry.md), hence max |u| = O(h^2) = O(1/N).
+TEST(EvolveDrops, SphereAtRestHasRoundOffSpeeds) {
+  // Exact: u = 0 for every lambda. The library's fits (surface_geometry(),
+  // the quadric fits) are exact on a sphere, so the traction f = (2/R) n is
+  // exactly uniform, and the singularity-subtracted single layer of a
+  // uniform normal traction vanishes exactly on the nodes (and the double
+  // layer of a rigid motion): max |u| is round-off at every N. (With the
+  // paper's one-ring fits, whose curvature is second order, it was O(1/N):
+  // 2.8e-4, 5.5e-5, 1.6e-5 at lambda = 1 on 162, 642, 2562 nodes,
+  // docs/evolve.md.)
   for (double lam : {0.1, 1.0, 10.0}) {
     DropsVelocity src(Matrix3d::Zero(), 0.0, lam);
-    double speed[3], n[3];
     for (int level = 2; level <= 4; ++level) {
       const SurfaceMesh m = make_sphere(level, 1.0, Vector3d(0.3, 0.0, -0.2));
       std::vector<double> u;
@@ -105,14 +110,9 @@ TEST(EvolveDrops, SphereAtRestHasSpeedsOfOrderOneOverN) {
       double s = 0.0;
       for (std::size_t i = 0; i < u.size() / 3; ++i)
         s = std::max(s, Vector3d(u[3 * i], u[3 * i + 1], u[3 * i + 2]).norm());
-      speed[level - 2] = s;
-      n[level - 2] = m.vertex_count();
+      std::printf("lambda %g, %d nodes: max |u| %.2e\n", lam, m.vertex_count(), s);
+      EXPECT_LT(s, 1e-12) << "lambda " << lam << " level " << level;
     }
-    const double order = std::log(speed[0] / speed[2]) / std::log(n[2] / n[0]);
-    std::printf("lambda %g: max |u| on 162 / 642 / 2562 nodes: %.2e %.2e %.2e, order %.2f in 1/N\n",
-                lam, speed[0], speed[1], speed[2], order);
-    EXPECT_GT(order, 0.9);
-    EXPECT_LT(speed[2], 1e-4);
   }
 }
 
@@ -122,8 +122,9 @@ TEST(EvolveDrops, P2DropRelaxesAtTheSmallDeformationRate) {
   // 1.4 % slower (the O(eps) coupling of P2 with itself; static P2
   // velocities on 10242 nodes: -1.25 % at eps = 0.02, -0.57 % at 0.01), so
   // the rate is extrapolated from eps = 0.02 and 0.01 to eps = 0 before it
-  // is compared. What remains is the O(1/N) discretisation error: about
-  // 6 % on 162 nodes and 1.5 % on 642 (static P2 velocities: the same).
+  // is compared. What remains is the discretisation error: with the
+  // one-ring fits 6 % on 162 nodes and 1.5 % on 642 (first order in 1/N);
+  // with the quadric fits +1.8e-3 and -3.2e-5 (2026-12-18).
   const double lam = 1.0, tau = relaxation_time(lam);
   double err[2];
   for (int level = 2; level <= 3; ++level) {
@@ -137,9 +138,8 @@ TEST(EvolveDrops, P2DropRelaxesAtTheSmallDeformationRate) {
         level, r2.rate, r1.rate, rate0, 1.0 / tau, err[level - 2], r2.volume_drift);
     EXPECT_LT(std::abs(r2.volume_drift), 2e-5);
   }
-  EXPECT_LT(std::abs(err[1]), 0.025);
-  EXPECT_GT(err[0] / err[1], 3.0);  // first order in 1/N
-  EXPECT_LT(err[0] / err[1], 5.5);
+  EXPECT_LT(std::abs(err[0]), 3e-3);
+  EXPECT_LT(std::abs(err[1]), 3e-4);
 }
 
 TEST(EvolveDrops, WarmStartSavesIterations) {
@@ -192,27 +192,31 @@ TEST(EvolveDrops, DropsSourceArguments) {
 
 TEST(EvolveDrops, FluxCorrectionConservesVolume) {
   // The exact equations conserve the volume (VALIDATION.md). A 1.25 : 0.8 : 1
-  // ellipsoid relaxing at lambda = 0.01 (162 nodes, no restructuring,
-  // t in [0, 1]): the double layer's O(1/N) net flux changes the volume;
-  // the flux correction removes it, leaving the lambda-independent part
-  // (the polyhedron against the quadrature, also O(1/N): 4.2e-4 at
-  // lambda = 1, where the single layer's flux vanishes exactly and the
-  // correction changes nothing). Measured: 1.58e-3 uncorrected, 4.7e-4
-  // corrected; at 642 nodes 4.0e-4 and 1.2e-4.
-  double drift[2];
-  for (int corrected = 0; corrected < 2; ++corrected) {
+  // ellipsoid relaxing (162 nodes, no restructuring, t in [0, 1]): at
+  // lambda = 0.01 the double layer's O(1/N) net flux changes the volume,
+  // and the flux correction removes it, leaving the lambda-independent part
+  // (the polyhedron against the quadrature, also O(1/N)), which is what
+  // lambda = 1 shows (there the single layer's flux vanishes exactly and the
+  // correction changes nothing). Measured with the one-ring fits: 1.58e-3
+  // uncorrected, 4.7e-4 corrected, 4.2e-4 at lambda = 1; with the quadric
+  // fits 8.5e-4, 4.7e-4, and the lambda = 1 value printed.
+  auto drift = [](double lam, bool corrected) {
     SurfaceMesh m = make_ellipsoid(2, Vector3d(1.25, 0.8, 1.0), Vector3d::Zero());
     const double v0 = m.volume(-1);
-    DropsVelocity src(Matrix3d::Zero(), 0.0, 0.01, corrected == 1);
+    DropsVelocity src(Matrix3d::Zero(), 0.0, lam, corrected);
     StepOptions o;
     o.dt = 0.1;
     std::vector<double> warm;
     for (int s = 0; s < 10; ++s) heun_step(m, src, s * o.dt, o, &warm);
-    drift[corrected] = m.volume(-1) / v0 - 1.0;
-  }
-  std::printf("ellipsoid relaxation, volume drift over t = 1: %.2e uncorrected, %.2e corrected\n",
-              drift[0], drift[1]);
-  EXPECT_GT(std::abs(drift[0]), 1e-3);
-  EXPECT_LT(std::abs(drift[1]), 0.4 * std::abs(drift[0]));
-  EXPECT_LT(std::abs(drift[1]), 6e-4);
+    return m.volume(-1) / v0 - 1.0;
+  };
+  const double raw = drift(0.01, false), fixed = drift(0.01, true), base = drift(1.0, true);
+  std::printf(
+      "ellipsoid relaxation, volume drift over t = 1: lambda 0.01 %.2e uncorrected, %.2e "
+      "corrected; lambda 1 %.2e\n",
+      raw, fixed, base);
+  // The correction removes (nearly all of) what lambda adds to the drift.
+  EXPECT_GT(std::abs(raw - base), 2e-4);
+  EXPECT_LT(std::abs(fixed - base), 0.2 * std::abs(raw - base));
+  EXPECT_LT(std::abs(fixed), 6e-4);
 }
