@@ -6,7 +6,7 @@
 #   bash tools/run-validation.sh --list
 #
 # CASE is a name (--list) or a group: small (the small-Ca checks: taylor,
-# highlambda, trend, strain; about 10 CPU minutes), highlambdafine,
+# highlambda, trend, strain; about 1.5 CPU minutes), highlambdafine,
 # trendfine, strainfine, resolution, timestep, critical, fig3, fig3fine, all
 # (hours of CPU). Each run appends one line to OUTDIR/results.csv (N, steps,
 # t, D against small-deformation theory, angle, volume change, tip
