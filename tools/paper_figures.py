@@ -192,10 +192,18 @@ def fig_gap(d):
         ax.plot(mid, binned(e["rho"][sel], e["alpha_L"][sel], bins), "--", color="0.3", lw=1,
                 label="mean alpha L at the edges' nodes (library, eq. 5-8)")
         th = np.linspace(0, math.pi / 2, 2000)
-        g = np.sqrt(np.sin(th) ** 2 + (2 + h - np.cos(th)) ** 2) - 1
-        L = np.minimum(1.0, c2 * np.sqrt(0.5 * g))
+        dist = np.sqrt(np.sin(th) ** 2 + (2 + h - np.cos(th)) ** 2)
+        g = dist - 1
+        L2 = c2 * np.sqrt(0.5 * g)
+        # The facing weight of src/remesh/length_scale.hpp: c = -n . n' of the
+        # two surfaces' normals, full from 30 degrees, zero from 90
+        # (smoothstep), and L = L - w max(0, L - L2) with L = min(L0, L1) = 1.
+        c = ((2 + h) * np.cos(th) - 1) / dist
+        t = np.clip(c / math.cos(math.pi / 6), 0, 1)
+        w = t * t * (3 - 2 * t)
+        L = 1.0 - w * np.maximum(0.0, 1.0 - L2)
         ax.plot(np.sin(th), alpha * L, "-", color="#d7301f", lw=1.5,
-                label="alpha min(L0, L1, L2), eq. 5-8 on the exact spheres")
+                label="alpha L, eq. 5-8 with the facing weight, on the exact spheres")
         ax.set_xlabel("rho: distance of the edge midpoint from the axis")
         ax.set_ylabel("edge length")
         ax.set_title("Two unit spheres at gap h = %g, c2 = %g, alpha = %g" % (h, c2, alpha))

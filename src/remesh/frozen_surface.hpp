@@ -46,9 +46,10 @@ struct SurfacePoint {
 /// spheroid tips, third-order normals and placement; the one-ring
 /// paraboloid where the rings do not resolve the surface), kept only up to
 /// kappa h = 0.5 here. With the paper's one-ring paraboloids restructuring
-/// was neither history independent (sphere levels 2 and 4 at alpha 0.2:
-/// 382 / 364 nodes) nor idempotent (161 -> 163 on a second call) to the
-/// issue's 3 % / 1 %, from their 2.4 % curvature bias at 162 nodes; with
+/// was not history independent (sphere levels 2 and 4 at alpha 0.2: 382 /
+/// 364 nodes) to the 3 %, from their 2.4 % curvature bias at 162
+/// nodes (371 / 366 with these; a second call still changes a coarse mesh
+/// by more than 1 % in some round-off realizations); with
 /// the solver's limit kappa h = 1 the strain cycle of soak.short lost
 /// 0.26 % of its volume in the first period, against 0.02-0.07 % at 0.5
 /// (docs/remesher.md, "Quadric fits").
