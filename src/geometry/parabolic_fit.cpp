@@ -99,12 +99,6 @@ bool solve_spd(double (*M)[kMaxK], double* rhs, double* y, int K, double& pivot_
   return finite;
 }
 
-// Design row of the height model in scaled local coordinates.
-inline Vec5 design_row(double x, double y) {
-  Vec5 phi;
-  phi << x * x, x * y, y * y, x, y;
-  return phi;
-}
 
 }  // namespace
 
