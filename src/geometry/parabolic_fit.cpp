@@ -6,6 +6,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 namespace asmesh {
@@ -420,7 +421,7 @@ FitResult fit_paraboloid(const Vec3& x0, const Vec3* pts, int n, const Vec3& nor
     bool quadric_solved = false;
     if (use_quadric) {
       double Mc[kQ][kMaxK], rc[kQ], y[kQ], ratio = 0;
-      std::copy(&MQ[0][0], &MQ[0][0] + kQ * kMaxK, &Mc[0][0]);
+      std::memcpy(Mc, MQ, sizeof Mc);
       std::copy(rhsQ, rhsQ + kQ, rc);
       // kappa h of the fit: the largest |eigenvalue| of [[2a, b], [b, 2c]] h.
       const auto kappa_h = [&] {
