@@ -428,7 +428,10 @@ RestructureReport restructure(SurfaceMesh& mesh, const Params& params,
   // algorithm with Nc >= 5 from that near-equilibrium mesh.
   const std::int64_t phase2_passes =
       std::min<std::int64_t>(10, std::max<std::int64_t>(1, max_passes / 2));
-  const std::int64_t phase1_passes = std::max<std::int64_t>(1, max_passes - phase2_passes);
+  // A cap of one pass gets phase 2's pass only (the paper's algorithm, Nc >= 5),
+  // so that the cap holds exactly; from two on each phase has at least one.
+  const std::int64_t phase1_passes =
+      max_passes > 1 ? std::max<std::int64_t>(1, max_passes - phase2_passes) : 0;
   rec.min_valence = std::min(tuning.pass_min_valence, 5);
   topo.reconnect = rec;
   bool phase1_quiet = false;

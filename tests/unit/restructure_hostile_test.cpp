@@ -55,8 +55,11 @@ const Case kCases[] = {
     // body (volume 3.7 -> 1.0 with every node on its sphere, no fold).
     {"collapsed_two_spheres", 3, 0.60156862745098039, 0.0625, 0.05, 0.25, 4.175, false},
     // A perturbed icosahedron whose output after two passes has a pleat (a
-    // triangle standing more than 78 degrees off the surface): refused.
-    {"pleat_icosahedron", 1, 0.2, 3.9375, 0.05, 0.25, 0.0, false},
+    // triangle standing more than 78 degrees off the surface): refused. The
+    // harness decoded a cap of 1, which ran two passes until MAX_PASSES = 1
+    // came to mean one pass (then it restructures, not converged): the
+    // finding is replayed at its two passes.
+    {"pleat_icosahedron", 2, 0.2, 3.9375, 0.05, 0.25, 0.0, false},
     // A perturbed icosahedron restructured (not converged) to a valid mesh
     // on which the own fit at two nodes did not converge and points away
     // from its triangles (an oracle that trusted one corner's fit failed).
