@@ -51,6 +51,13 @@ void append_second_ring(const SurfaceMesh& mesh, index_t v, std::vector<index_t>
     });
 }
 
+// ids = v's first ring, and with `two` its second ring after it.
+void ring_ids(const SurfaceMesh& mesh, index_t v, bool two, std::vector<index_t>& ids) {
+  ids.clear();
+  mesh.for_each_outgoing(v, [&](index_t h) { ids.push_back(mesh.to(h)); });
+  if (two) append_second_ring(mesh, v, ids);
+}
+
 }  // namespace
 
 FitResult fit_vertex(const SurfaceMesh& mesh, index_t v, const GeometryOptions& options,
@@ -128,9 +135,7 @@ void add_cubic_terms(const SurfaceMesh& mesh, VertexGeometry& g, bool set_normal
       errors.run([&] {
         if (mesh.vertex_deleted(v) || g.status[v] != FitStatus::kOk) return;
         // The points of the fit (one ring, or two), with their normals.
-        ids.clear();
-        mesh.for_each_outgoing(v, [&](index_t h) { ids.push_back(mesh.to(h)); });
-        if (g.rings[v] == 2) append_second_ring(mesh, v, ids);
+        ring_ids(mesh, v, g.rings[v] == 2, ids);
         pts.clear();
         nrm.clear();
         for (index_t w : ids) {
@@ -161,9 +166,7 @@ std::vector<Vec3> two_ring_cubic_normals(const SurfaceMesh& mesh, const VertexGe
     for (index_t v = 0; v < n; ++v) {
       errors.run([&] {
         if (mesh.vertex_deleted(v) || g.status[v] != FitStatus::kOk) return;
-        ids.clear();
-        mesh.for_each_outgoing(v, [&](index_t h) { ids.push_back(mesh.to(h)); });
-        append_second_ring(mesh, v, ids);
+        ring_ids(mesh, v, true, ids);
         pts.clear();
         for (index_t w : ids) pts.push_back(mesh.position(w));
         cubic_graph_normal(g.fit[v], pts.data(), static_cast<int>(pts.size()), normal[v]);

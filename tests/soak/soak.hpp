@@ -189,6 +189,27 @@ inline int cycle_velocity(double* out, const double* xyz, size_t n, double t, vo
   return 0;
 }
 
+/// The handles of one scenario, destroyed with it.
+struct Handles {
+  asm_params* p = nullptr;
+  asm_mesh* m = nullptr;
+  asm_velocity* u = nullptr;
+  Handles() = default;
+  Handles(const Handles&) = delete;
+  Handles& operator=(const Handles&) = delete;
+  ~Handles() {
+    asm_velocity_destroy(u);
+    asm_mesh_destroy(m);
+    asm_params_destroy(p);
+  }
+};
+
+/// The volume at the start (v0) and the sample of step 0.
+inline bool start(const Handles& h, double& v0, Sample& s, std::string* error) {
+  return check(asm_mesh_volume(&v0, h.m, ASM_ALL_SURFACES), "volume", error) &&
+         measure(s, h.m, h.p, v0, error);
+}
+
 /// Calls sample(s) after step 0 and after every `every`-th step; probe(s)
 /// (quality only, for the envelope) every `probe` steps. Returns false with
 /// *error on a failure.
@@ -197,9 +218,10 @@ inline int cycle_velocity(double* out, const double* xyz, size_t n, double t, vo
 template <class OnSample, class OnProbe>
 bool run_strain_cycle(long steps, long every, long probe, OnSample&& on_sample, OnProbe&& on_probe,
                       long* not_converged, std::string* error, int normal_velocity = 0) {
-  asm_params* p = nullptr;
-  asm_mesh* m = nullptr;
-  asm_velocity* u = nullptr;
+  Handles h;
+  asm_params*& p = h.p;
+  asm_mesh*& m = h.m;
+  asm_velocity*& u = h.u;
   bool ok = check(asm_params_create(&p), "params", error) &&
             check(asm_params_set_double(p, ASM_PARAM_ALPHA, 0.3), "alpha", error) &&
             check(asm_params_set_int(p, ASM_PARAM_NORMAL_VELOCITY, normal_velocity),
@@ -208,9 +230,8 @@ bool run_strain_cycle(long steps, long every, long probe, OnSample&& on_sample, 
             check(asm_velocity_create_callback(&u, cycle_velocity, nullptr), "velocity", error) &&
             check(asm_restructure(m, p, nullptr), "initial restructure", error);
   double v0 = 0;
-  ok = ok && check(asm_mesh_volume(&v0, m, ASM_ALL_SURFACES), "volume", error);
   Sample s;
-  ok = ok && measure(s, m, p, v0, error) && sphere_error(s, m, error);
+  ok = ok && start(h, v0, s, error) && sphere_error(s, m, error);
   if (ok) on_sample(s);
   for (long k = 1; ok && k <= steps; ++k) {
     asm_step_report r{};
@@ -228,18 +249,16 @@ bool run_strain_cycle(long steps, long every, long probe, OnSample&& on_sample, 
     on_probe(q);
     if (at_sample) on_sample(q);
   }
-  asm_velocity_destroy(u);
-  asm_mesh_destroy(m);
-  asm_params_destroy(p);
   return ok;
 }
 
 template <class OnSample>
 bool run_fixed_point(long repeats, long every, OnSample&& on_sample, long* not_converged,
                      std::string* error) {
-  asm_params* p = nullptr;
-  asm_mesh* m = nullptr;
-  asm_velocity* u = nullptr;
+  Handles h;
+  asm_params*& p = h.p;
+  asm_mesh*& m = h.m;
+  asm_velocity*& u = h.u;
   double g[9];
   asm_step_report sr{};
   sr.struct_size = sizeof sr;
@@ -252,9 +271,8 @@ bool run_fixed_point(long repeats, long every, OnSample&& on_sample, long* not_c
             check(asm_restructure(m, p, nullptr), "initial restructure", error) &&
             check(asm_advance(m, p, u, 0.8, 100000, &sr), "advance", error);
   double v0 = 0;
-  ok = ok && check(asm_mesh_volume(&v0, m, ASM_ALL_SURFACES), "volume", error);
   Sample s;
-  ok = ok && measure(s, m, p, v0, error);
+  ok = ok && start(h, v0, s, error);
   if (ok) on_sample(s);
   for (long k = 1; ok && k <= repeats; ++k) {
     const asm_status st = asm_restructure(m, p, nullptr);
@@ -269,18 +287,16 @@ bool run_fixed_point(long repeats, long every, OnSample&& on_sample, long* not_c
       if (ok) on_sample(q);
     }
   }
-  asm_velocity_destroy(u);
-  asm_mesh_destroy(m);
-  asm_params_destroy(p);
   return ok;
 }
 
 template <class OnSample>
 bool run_drop_shear(long steps, long every, OnSample&& on_sample, long* not_converged,
                     std::string* error) {
-  asm_params* p = nullptr;
-  asm_mesh* m = nullptr;
-  asm_velocity* u = nullptr;
+  Handles h;
+  asm_params*& p = h.p;
+  asm_mesh*& m = h.m;
+  asm_velocity*& u = h.u;
   double g[9];
   bool ok = check(asm_params_create(&p), "params", error) &&
             check(asm_params_set_double(p, ASM_PARAM_ALPHA, 0.2), "alpha", error) &&
@@ -292,9 +308,8 @@ bool run_drop_shear(long steps, long every, OnSample&& on_sample, long* not_conv
             check(asm_velocity_create_drops(&u, g, 0.3, 1.0), "velocity", error) &&
             check(asm_restructure(m, p, nullptr), "initial restructure", error);
   double v0 = 0;
-  ok = ok && check(asm_mesh_volume(&v0, m, ASM_ALL_SURFACES), "volume", error);
   Sample s;
-  ok = ok && measure(s, m, p, v0, error);
+  ok = ok && start(h, v0, s, error);
   if (ok) on_sample(s);
   for (long k = 1; ok && k <= steps; ++k) {
     asm_step_report r{};
@@ -308,9 +323,6 @@ bool run_drop_shear(long steps, long every, OnSample&& on_sample, long* not_conv
       if (ok) on_sample(q);
     }
   }
-  asm_velocity_destroy(u);
-  asm_mesh_destroy(m);
-  asm_params_destroy(p);
   return ok;
 }
 

@@ -15,22 +15,14 @@
 #include "core/generators.hpp"
 #include "evolve/time_step.hpp"
 #include "evolve/velocity_source.hpp"
+#include "test_support.hpp"
 
 using namespace asmesh;
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
+using ::test::expm;
 
 namespace {
-
-// exp(A) by its Taylor series (|A| ~ 1 here: 40 terms reach round-off).
-Matrix3d expm(const Matrix3d& a) {
-  Matrix3d sum = Matrix3d::Identity(), term = Matrix3d::Identity();
-  for (int k = 1; k <= 40; ++k) {
-    term = term * a / k;
-    sum += term;
-  }
-  return sum;
-}
 
 // A general (non-normal, compressible) gradient: strain, shear and rotation.
 Matrix3d test_gradient() {

@@ -14,25 +14,18 @@
 #include "evolve/velocity_source.hpp"
 #include "geometry/parabolic_fit.hpp"
 #include "geometry/vertex_geometry.hpp"
+#include "test_support.hpp"
 
 using namespace asmesh;
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
+using ::test::expm;
 
 namespace {
 
 double graph(double u, double v) {
   return 0.3 * u * u - 0.1 * u * v + 0.2 * v * v + 0.5 * u * u * u + 0.2 * u * u * v -
          0.3 * u * v * v + 0.1 * v * v * v;
-}
-
-Matrix3d expm(const Matrix3d& a) {
-  Matrix3d sum = Matrix3d::Identity(), term = Matrix3d::Identity();
-  for (int k = 1; k <= 40; ++k) {
-    term = term * a / k;
-    sum += term;
-  }
-  return sum;
 }
 
 // Heun with V = n (n . u), n the parabolic fits' normals: the projection

@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "asmesh/asmesh.h"
+#include "test_support.hpp"
 
 namespace {
 
@@ -154,15 +155,7 @@ std::vector<long> countdowns(long total, long dense, long samples) {
 
 enum class Where { kCaller, kWorkers };
 
-// Sets the OpenMP thread count for a test and restores it.
-class Threads {
- public:
-  explicit Threads(int n) : old_(omp_get_max_threads()) { omp_set_num_threads(n); }
-  ~Threads() { omp_set_num_threads(old_); }
-
- private:
-  int old_;
-};
+using ::test::Threads;
 
 // Runs `call` on clones of `base` with every countdown, on the calling
 // thread's allocations or on the workers'; each failure must be

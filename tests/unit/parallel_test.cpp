@@ -15,21 +15,14 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "test_support.hpp"
 
 namespace asmesh {
 namespace {
 
 constexpr int kThreads = 4;
 
-// Restores the thread count the test changed.
-class Threads {
- public:
-  explicit Threads(int n) : old_(omp_get_max_threads()) { omp_set_num_threads(n); }
-  ~Threads() { omp_set_num_threads(old_); }
-
- private:
-  int old_;
-};
+using ::test::Threads;
 
 TEST(ParallelErrors, ErrorOnAWorkerThreadArrivesOnTheCaller) {
   const Threads threads(kThreads);
