@@ -8,8 +8,10 @@
 //                                         wanted output node count of asmesh)
 //   bench_remesh_cgal table [MAXNODES]    the table of docs/benchmarks.md
 //
-// Times are process CPU seconds of the call (1 thread for both: run with
-// OMP_NUM_THREADS=1; CGAL's remeshing is sequential).
+// Times are process CPU seconds of the call and, in brackets, wall-clock
+// seconds (CGAL's remeshing is sequential; asmesh uses OMP_NUM_THREADS
+// threads: with 1 the two agree on an idle machine, with 2 the wall clock is
+// what a host waits for). The ratios are per output node, CPU and wall.
 // asmesh: alpha is chosen so that the integral of rho0 over the input is
 // NODES (rho0 ~ alpha^-2), restructure() with default parameters, one thread
 // unless OMP_NUM_THREADS says otherwise. CGAL: the uniform target edge
@@ -27,6 +29,7 @@
 #include <CGAL/Surface_mesh.h>
 #include <omp.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -46,9 +49,20 @@ using namespace asmesh;
 
 namespace {
 
-// Process CPU time: the machine is shared, wall clock is not a measure (one
-// thread: OMP_NUM_THREADS=1).
-double now() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+// Process CPU time and wall-clock time (wall is a measure only on an idle
+// machine; CPU time counts every thread).
+struct Clock {
+  double cpu, wall;
+};
+Clock now() {
+  return {
+      static_cast<double>(std::clock()) / CLOCKS_PER_SEC,
+      std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count()};
+}
+Clock since(const Clock& t0) {
+  const Clock t = now();
+  return {t.cpu - t0.cpu, t.wall - t0.wall};
+}
 
 SurfaceMesh make_shape(const std::string& shape, int level) {
   if (shape == "sphere") return make_sphere(level, 1.0, Vec3::Zero());
@@ -155,13 +169,13 @@ void run_case(const std::string& shape, int level, double nodes) {
 
   SurfaceMesh ours = input;
   RestructureReport r;
-  double t0 = now();
+  Clock t0 = now();
   try {
     r = restructure(ours, p, {}, {}, &r);
   } catch (const Error& e) {
     std::printf("asmesh: %s\n", e.what());
   }
-  const double ours_s = now() - t0;
+  const Clock ours_s = since(t0);
   const test::Quality q = test::quality(ours, alpha);
   SurfaceMesh ours2 = ours;
   RestructureReport r2;
@@ -171,32 +185,36 @@ void run_case(const std::string& shape, int level, double nodes) {
   } catch (const Error& e) {
     std::printf("asmesh again: %s\n", e.what());
   }
-  const double ours2_s = now() - t0;
+  const Clock ours2_s = since(t0);
   const double target = mean_target(ours, alpha);
 
   CgalMesh cm = to_cgal(input);
   t0 = now();
   PMP::isotropic_remeshing(faces(cm), target, cm, CGAL::parameters::number_of_iterations(5));
-  const double cgal_s = now() - t0;
+  const Clock cgal_s = since(t0);
   cm.collect_garbage();
   const SurfaceMesh theirs = from_cgal(cm);
   const Stats cs = uniform_stats(theirs, target);
   t0 = now();
   PMP::isotropic_remeshing(faces(cm), target, cm, CGAL::parameters::number_of_iterations(1));
-  const double cgal2_s = now() - t0;
+  const Clock cgal2_s = since(t0);
 
-  const double ours_us = 1e6 * ours_s / ours.vertex_count();
-  const double cgal_us = 1e6 * cgal_s / theirs.vertex_count();
+  const double ours_us = 1e6 * ours_s.cpu / ours.vertex_count();
+  const double cgal_us = 1e6 * cgal_s.cpu / theirs.vertex_count();
+  const double ours_wall_us = 1e6 * ours_s.wall / ours.vertex_count();
+  const double cgal_wall_us = 1e6 * cgal_s.wall / theirs.vertex_count();
   std::printf(
-      "| %s L%d | %d | alpha %.4g, l_t %.4g | asmesh %d: %.2f s, %.3g us/node, std %.3f, "
-      "min %.1f, Nc5-7 %.1f %%, %d passes%s, again %.2f s | CGAL %d: %.2f s, %.3g us/node, "
-      "std %.3f, min %.1f, Nc5-7 %.1f %%, again %.2f s | time/node CGAL/asmesh %.2f, "
-      "std asmesh/CGAL %.2f, min angle asmesh/CGAL %.2f |\n",
+      "| %s L%d | %d | alpha %.4g, l_t %.4g | asmesh %d: %.2f s (%.2f s wall), %.3g us/node, "
+      "std %.3f, min %.1f, Nc5-7 %.1f %%, %d passes%s, again %.2f s (%.2f s wall) | CGAL %d: "
+      "%.2f s (%.2f s wall), %.3g us/node, std %.3f, min %.1f, Nc5-7 %.1f %%, again %.2f s | "
+      "time/node CGAL/asmesh CPU %.2f wall %.2f, std asmesh/CGAL %.2f, min angle asmesh/CGAL "
+      "%.2f |\n",
       shape.c_str(), level, static_cast<int>(input.vertex_count()), alpha, target,
-      static_cast<int>(ours.vertex_count()), ours_s, ours_us, q.std_ratio, q.min_angle_deg,
-      100 * q.frac_nc_5_7, r.passes, r.converged ? "" : " (NOT converged)", ours2_s,
-      static_cast<int>(theirs.vertex_count()), cgal_s, cgal_us, cs.std, cs.min_angle, 100 * cs.nc57,
-      cgal2_s, cgal_us / ours_us, q.std_ratio / cs.std, q.min_angle_deg / cs.min_angle);
+      static_cast<int>(ours.vertex_count()), ours_s.cpu, ours_s.wall, ours_us, q.std_ratio,
+      q.min_angle_deg, 100 * q.frac_nc_5_7, r.passes, r.converged ? "" : " (NOT converged)",
+      ours2_s.cpu, ours2_s.wall, static_cast<int>(theirs.vertex_count()), cgal_s.cpu, cgal_s.wall,
+      cgal_us, cs.std, cs.min_angle, 100 * cs.nc57, cgal2_s.cpu, cgal_us / ours_us,
+      cgal_wall_us / ours_wall_us, q.std_ratio / cs.std, q.min_angle_deg / cs.min_angle);
   std::fflush(stdout);
 }
 

@@ -100,7 +100,6 @@ bool solve_spd(double (*M)[kMaxK], double* rhs, double* y, int K, double& pivot_
   return finite;
 }
 
-
 }  // namespace
 
 const char* to_string(FitStatus status) {
@@ -180,12 +179,6 @@ inline Jet height_jet(const LocalFit& f, double u, double v) {
   h.wuv = G1 * j.wuv + G2 * j.wu * j.wv;
   h.wvv = G1 * j.wvv + G2 * j.wv * j.wv;
   return h;
-}
-
-inline void height_slope(const LocalFit& f, double u, double v, double& wu, double& wv) {
-  const Jet j = height_jet(f, u, v);
-  wu = j.wu;
-  wv = j.wv;
 }
 
 }  // namespace
@@ -528,22 +521,24 @@ FitResult fit_paraboloid(const Vec3& x0, const Vec3* pts, int n, const Vec3& nor
 
 Projection project_onto_fit(const LocalFit& f, const Vec3& p, const ProjectOptions& options) {
   // Closest point: minimise phi(u, v) = |(u, v, w(u, v)) - q|^2 / 2 over the
-  // parameters, q = p in local coordinates, by Newton from (qu, qv).
+  // parameters, q = p in local coordinates, by Newton from (qu, qv). One
+  // height jet per point tried: the jet of an accepted trial point is the
+  // next iteration's (and, at the end, the point's and normal's).
   const Vec3 q = f.to_local(p);
   const double scale = q.norm();
-  auto height = [&](double u, double v) { return fit_height(f, u, v); };
-  auto objective = [&](double u, double v) {
-    const double dw = height(u, v) - q.z();
+  auto objective = [&](double u, double v, double w) {
+    const double dw = w - q.z();
     return 0.5 * ((u - q.x()) * (u - q.x()) + (v - q.y()) * (v - q.y()) + dw * dw);
   };
 
   Projection out;
   double u = q.x(), v = q.y();
+  Jet jet = height_jet(f, u, v);
+  bool jet_at_uv = true;          // jet belongs to (u, v)
   bool converged = !(scale > 0);  // p at the origin: the origin itself
   int it = 0;
   while (!converged && it < options.max_iterations && std::isfinite(u) && std::isfinite(v)) {
     ++it;
-    const Jet jet = height_jet(f, u, v);
     const double dw = jet.w - q.z();
     const double wu = jet.wu, wv = jet.wv, wuu = jet.wuu, wuv = jet.wuv, wvv = jet.wvv;
     const Vec2 g(u - q.x() + dw * wu, v - q.y() + dw * wv);
@@ -562,24 +557,28 @@ Projection project_onto_fit(const LocalFit& f, const Vec3& p, const ProjectOptio
     if (step.norm() <= options.tol * scale) {
       u += step(0);
       v += step(1);
+      jet_at_uv = false;
       converged = true;
       break;
     }
     // Backtracking (Armijo) keeps far starts from overshooting; the slack of
     // a few ulps of phi0 lets the last, tiny Newton steps through.
-    const double phi0 = objective(u, v);
+    const double phi0 = objective(u, v, jet.w);
     const double slope = g.dot(step);  // < 0
     const double slack = 8 * std::numeric_limits<double>::epsilon() * phi0;
     double t = 1;
     int halvings = 0;
-    while (objective(u + t * step(0), v + t * step(1)) > phi0 + 1e-4 * t * slope + slack &&
+    Jet trial = height_jet(f, u + t * step(0), v + t * step(1));
+    while (objective(u + t * step(0), v + t * step(1), trial.w) > phi0 + 1e-4 * t * slope + slack &&
            halvings < 40) {
       t *= 0.5;
       ++halvings;
+      trial = height_jet(f, u + t * step(0), v + t * step(1));
     }
     if (halvings == 40) break;
     u += t * step(0);
     v += t * step(1);
+    jet = trial;
     if (t * step.norm() <= options.tol * scale) converged = true;
   }
   out.iterations = it;
@@ -587,13 +586,13 @@ Projection project_onto_fit(const LocalFit& f, const Vec3& p, const ProjectOptio
   if (!out.closest) {
     u = q.x();
     v = q.y();
+    jet_at_uv = false;
   }
+  if (!jet_at_uv) jet = height_jet(f, u, v);
   out.u = u;
   out.v = v;
-  out.point = fit_point(f, u, v);
-  double wu, wv;
-  height_slope(f, u, v, wu, wv);
-  out.normal = (f.n - wu * f.t1 - wv * f.t2).normalized();
+  out.point = f.to_global(u, v, jet.w);
+  out.normal = (f.n - jet.wu * f.t1 - jet.wv * f.t2).normalized();
   return out;
 }
 

@@ -14,6 +14,10 @@ namespace {
 // vertex's star may be before the neighbours' stars are searched too.
 constexpr double kOutside = 1e-2;
 
+// locate()'s shortcut into the face hint: for points within this fraction of
+// the triangle's longest edge of its plane.
+constexpr double kNearPlane = 0.05;
+
 // Barycentric coordinates of the projection of p onto the plane of (a, b, c).
 Vec3 barycentric(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
   const Vec3 n = (b - a).cross(c - a);
@@ -61,10 +65,33 @@ void FrozenSurface::best_face_around(index_t v, const Vec3& p, SurfaceLocation& 
   });
 }
 
-SurfaceLocation FrozenSurface::locate(const Vec3& p, index_t hint) const {
+SurfaceLocation FrozenSurface::locate(const Vec3& p, index_t hint, index_t face_hint) const {
+  SurfaceLocation loc;
+  if (face_hint >= 0 && face_hint < mesh_.face_slots() && !mesh_.face_deleted(face_hint) &&
+      p.allFinite()) {
+    const Vec3& a = mesh_.position(mesh_.corner(face_hint, 0));
+    const Vec3& c1 = mesh_.position(mesh_.corner(face_hint, 1));
+    const Vec3& c2 = mesh_.position(mesh_.corner(face_hint, 2));
+    const Vec3 b = barycentric(p, a, c1, c2);
+    // Inside, and near the plane: the prisms over neighbouring triangles
+    // overlap only within about the height times their dihedral angle, so
+    // there the triangle is the one the walk would find (or as good).
+    const Vec3 nrm = (c1 - a).cross(c2 - a);
+    const double height = std::abs(nrm.dot(p - a));  // times |nrm|
+    const double edge2 =
+        std::max({(c1 - a).squaredNorm(), (c2 - c1).squaredNorm(), (a - c2).squaredNorm()});
+    if (b.minCoeff() >= 0 &&
+        height * height <= kNearPlane * kNearPlane * edge2 * nrm.squaredNorm()) {
+      int k = 0;
+      b.maxCoeff(&k);
+      loc.face = face_hint;
+      loc.bary = b;
+      loc.vertex = mesh_.corner(face_hint, k);
+      return loc;
+    }
+  }
   index_t v = (hint >= 0 && hint < size() && !mesh_.vertex_deleted(hint)) ? hint : 0;
   while (mesh_.vertex_deleted(v)) ++v;
-  SurfaceLocation loc;
   if (!p.allFinite()) {
     // No point to look for (a caller's step went non-finite): the hint
     // vertex itself, so that every query still names a frozen triangle.
@@ -153,9 +180,9 @@ Vec3 FrozenSurface::blend(const Vec3& p, const SurfaceLocation& loc, Vec3* norma
   return q;
 }
 
-SurfacePoint FrozenSurface::project(const Vec3& p, index_t hint) const {
+SurfacePoint FrozenSurface::project(const Vec3& p, index_t hint, index_t face_hint) const {
   SurfacePoint out;
-  SurfaceLocation loc = locate(p, hint);
+  SurfaceLocation loc = locate(p, hint, face_hint);
   // A non-finite p has no projection: the location found is the hint
   // vertex, and the surface point is that vertex.
   const Vec3 x = p.allFinite() ? p : mesh_.position(loc.vertex);
@@ -177,7 +204,7 @@ SurfacePoint FrozenSurface::project(const Vec3& p, index_t hint) const {
         loc.bary = bq;
         break;
       }
-      const SurfaceLocation again = locate(q, loc.vertex);
+      const SurfaceLocation again = locate(q, loc.vertex, loc.face);
       if (again.face == loc.face) {
         loc = again;
         break;

@@ -82,14 +82,19 @@ class FrozenSurface {
   /// Always names a frozen triangle: where no triangle scores (p not finite,
   /// or so large that the weights overflow) the location is the nearest
   /// vertex found (the hint for non-finite p) itself, weight 1 at its corner.
-  SurfaceLocation locate(const Vec3& p, index_t hint) const;
+  /// With a valid `face_hint` (the face of the node's last location) whose
+  /// plane holds p's projection inside the triangle, that face is the
+  /// location at once (its corner of largest weight the nearest vertex):
+  /// nodes that move a little stay in their triangle, and a refined mesh's
+  /// nodes are several to a frozen triangle.
+  SurfaceLocation locate(const Vec3& p, index_t hint, index_t face_hint = kInvalid) const;
 
   /// The point of the smooth surface near p (see the header comment). A fit
   /// whose projection lies farther from the frozen triangle than its longest
   /// edge (a steep fit on a coarse star) contributes the triangle's own
   /// point instead, so the result is always within an edge of the frozen
   /// mesh; a non-finite p gives the hint vertex's surface point.
-  SurfacePoint project(const Vec3& p, index_t hint) const;
+  SurfacePoint project(const Vec3& p, index_t hint, index_t face_hint = kInvalid) const;
 
   /// Barycentric interpolation of component c of a frozen vertex field
   /// (values[v * components + c]) at a location.

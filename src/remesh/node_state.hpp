@@ -17,14 +17,16 @@ namespace asmesh {
 constexpr index_t kParallelMin = 4096;
 
 struct NodeState {
-  std::vector<index_t> hint;   ///< frozen vertex near the node
-  std::vector<double> rho0;    ///< optimal density at the node, eq. (14)
-  std::vector<double> kappa;   ///< max |principal curvature| at the node
-  std::vector<Vec3> normal;    ///< smooth-surface normal at the node (for P, eq. 9)
+  std::vector<index_t> hint;  ///< frozen vertex near the node
+  std::vector<index_t> face;  ///< frozen face of its last location (kInvalid: none)
+  std::vector<double> rho0;   ///< optimal density at the node, eq. (14)
+  std::vector<double> kappa;  ///< max |principal curvature| at the node
+  std::vector<Vec3> normal;   ///< smooth-surface normal at the node (for P, eq. 9)
 
   void resize(index_t n) {
     const std::size_t m = static_cast<std::size_t>(n);
     hint.resize(m, 0);
+    face.resize(m, kInvalid);
     rho0.resize(m, 0.0);
     kappa.resize(m, 0.0);
     normal.resize(m, Vec3::UnitZ());
@@ -32,6 +34,7 @@ struct NodeState {
   /// Stores a query result for node v (and moves nothing).
   void sample(index_t v, const SurfacePoint& s) {
     hint[v] = s.loc.vertex;
+    face[v] = s.loc.face;
     rho0[v] = s.rho0;
     kappa[v] = s.kappa;
     normal[v] = s.normal;

@@ -15,7 +15,7 @@ void project_all(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeState& stat
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
   for (index_t v = 0; v < n; ++v) errors.run([&] {
     if (mesh.vertex_deleted(v)) return;
-    const SurfacePoint s = frozen.project(mesh.position(v), state.hint[v]);
+    const SurfacePoint s = frozen.project(mesh.position(v), state.hint[v], state.face[v]);
     mesh.set_position(v, s.point);
     state.sample(v, s);
   });
@@ -108,7 +108,8 @@ RelaxResult relax_global(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeSta
     for (index_t v = 0; v < n; ++v) errors.run([&] {
       if (mesh.vertex_deleted(v)) return;
       x0[v] = mesh.position(v);
-      const SurfacePoint s = frozen.project(x0[v] + len[v].move(opt.step, v1[v]), state.hint[v]);
+      const SurfacePoint s = frozen.project(x0[v] + len[v].move(opt.step, v1[v]), state.hint[v],
+                                            state.face[v]);
       mesh.set_position(v, s.point);
       state.sample(v, s);
     });
@@ -123,7 +124,8 @@ RelaxResult relax_global(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeSta
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
     for (index_t v = 0; v < n; ++v) errors.run([&] {
       if (mesh.vertex_deleted(v)) return;
-      const SurfacePoint s = frozen.project(x0[v] + len[v].move(opt.step, v1[v]), state.hint[v]);
+      const SurfacePoint s = frozen.project(x0[v] + len[v].move(opt.step, v1[v]), state.hint[v],
+                                            state.face[v]);
       mesh.set_position(v, s.point);
       state.sample(v, s);
     });
@@ -142,7 +144,7 @@ RelaxResult relax_global(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeSta
 #pragma omp parallel for schedule(static) reduction(+ : reverted) if (n > kParallelMin)
       for (index_t v = 0; v < n; ++v) errors.run([&] {
         if (!revert[v]) return;
-        const SurfacePoint s = frozen.project(x0[v], state.hint[v]);
+        const SurfacePoint s = frozen.project(x0[v], state.hint[v], state.face[v]);
         mesh.set_position(v, s.point);
         state.sample(v, s);
         was_held[v] = 1;
@@ -251,7 +253,8 @@ RelaxResult relax_active(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeSta
       for (index_t i = 0; i < nm; ++i) errors.run([&] {
         const index_t v = s.moving[i];
         const SurfacePoint p =
-            frozen.project(s.x0[v] + s.len[v].move(opt.step, s.v1[v]), state.hint[v]);
+            frozen.project(s.x0[v] + s.len[v].move(opt.step, s.v1[v]), state.hint[v],
+                           state.face[v]);
         mesh.set_position(v, p.point);
         state.sample(v, p);
       });
@@ -264,7 +267,8 @@ RelaxResult relax_active(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeSta
       for (index_t i = 0; i < nm; ++i) errors.run([&] {
         const index_t v = s.moving[i];
         const SurfacePoint p =
-            frozen.project(s.x0[v] + s.len[v].move(opt.step, s.v1[v]), state.hint[v]);
+            frozen.project(s.x0[v] + s.len[v].move(opt.step, s.v1[v]), state.hint[v],
+                           state.face[v]);
         mesh.set_position(v, p.point);
         state.sample(v, p);
         s.held[v] = 0;
@@ -287,7 +291,7 @@ RelaxResult relax_active(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeSta
         for (index_t i = 0; i < nm; ++i) errors.run([&] {
           const index_t v = s.moving[i];
           if (!s.revert[v]) return;
-          const SurfacePoint p = frozen.project(s.x0[v], state.hint[v]);
+          const SurfacePoint p = frozen.project(s.x0[v], state.hint[v], state.face[v]);
           mesh.set_position(v, p.point);
           state.sample(v, p);
           s.held[v] = 1;
@@ -331,7 +335,7 @@ RelaxResult relax_local(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeStat
       const index_t v = nodes[i];
       s.x0[i] = mesh.position(v);
       const SurfacePoint p =
-          frozen.project(s.x0[i] + s.len[i].move(opt.step, s.v1[i]), state.hint[v]);
+          frozen.project(s.x0[i] + s.len[i].move(opt.step, s.v1[i]), state.hint[v], state.face[v]);
       mesh.set_position(v, p.point);
       state.sample(v, p);
     }
@@ -342,7 +346,7 @@ RelaxResult relax_local(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeStat
     }
     for (std::size_t i = 0; i < m; ++i) {
       const index_t v = nodes[i];
-      const SurfacePoint p = frozen.project(s.x1[i], state.hint[v]);
+      const SurfacePoint p = frozen.project(s.x1[i], state.hint[v], state.face[v]);
       mesh.set_position(v, p.point);
       state.sample(v, p);
     }
@@ -352,7 +356,7 @@ RelaxResult relax_local(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeStat
         const index_t v = nodes[i];
         if ((mesh.position(v) - s.x0[i]).squaredNorm() > 0 &&
             step_folds(mesh, state, v, s.fold0[i])) {
-          const SurfacePoint p = frozen.project(s.x0[i], state.hint[v]);
+          const SurfacePoint p = frozen.project(s.x0[i], state.hint[v], state.face[v]);
           mesh.set_position(v, p.point);
           state.sample(v, p);
           ++reverted;

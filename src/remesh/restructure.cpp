@@ -345,6 +345,7 @@ RestructureReport restructure(SurfaceMesh& mesh, const Params& params,
       const index_t w = map[v];
       if (w == kInvalid) continue;
       moved.hint[w] = state.hint[v];
+      moved.face[w] = state.face[v];
       moved.rho0[w] = state.rho0[v];
       moved.kappa[w] = state.kappa[v];
       moved.normal[w] = state.normal[v];
