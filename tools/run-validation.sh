@@ -8,7 +8,7 @@
 # CASE is a name (--list) or a group: small (the small-Ca checks: taylor,
 # highlambda, trend, strain; about 1.5 CPU minutes), highlambdafine,
 # trendfine, strainfine, resolution, timestep, critical, criticallong (to
-# t = 500, no steady stop: about 20 CPU minutes each), fig3, fig3fine, all
+# t = 500 or 300, no steady stop: 10-60 CPU minutes each), fig3, fig3fine, all
 # (hours of CPU). Each run appends one line to OUTDIR/results.csv (N, steps,
 # t, D against small-deformation theory, angle, volume change, tip
 # curvature, wall and CPU seconds) and prints it.
@@ -61,6 +61,8 @@ critical_0.43  --flow shear --ca 0.43 --lambda 1 --alpha 0.2 --steady 1e-4 --ste
 critical_long_0.42 --flow shear --ca 0.42 --lambda 1 --alpha 0.2 --t-end 500
 critical_long_0.43 --flow shear --ca 0.43 --lambda 1 --alpha 0.2 --t-end 500
 critical_long_0.45 --flow shear --ca 0.45 --lambda 1 --alpha 0.2 --t-end 500
+critical_long_0.43_a0.15 --flow shear --ca 0.43 --lambda 1 --alpha 0.15 --t-end 300
+critical_long_0.50 --flow shear --ca 0.50 --lambda 1 --alpha 0.2 --t-end 300
 EOF
 }
 
@@ -80,7 +82,8 @@ group() {
     fig3) echo fig3a fig3b ;;
     fig3fine) echo fig3a_a0.2 fig3b_a0.2 ;;
     critical) echo critical_0.40 critical_0.43 ;;
-    criticallong) echo critical_long_0.42 critical_long_0.43 critical_long_0.45 ;;
+    criticallong) echo critical_long_0.42 critical_long_0.43 critical_long_0.45 \
+      critical_long_0.43_a0.15 critical_long_0.50 ;;
     all) echo "$(group small) $(group highlambdafine) $(group trendfine) $(group strainfine)" \
       "$(group resolution) $(group timestep) $(group critical) $(group fig3)" ;;
     *) echo "$1" ;;
