@@ -62,7 +62,10 @@ critical_long_0.42 --flow shear --ca 0.42 --lambda 1 --alpha 0.2 --t-end 500
 critical_long_0.43 --flow shear --ca 0.43 --lambda 1 --alpha 0.2 --t-end 500
 critical_long_0.45 --flow shear --ca 0.45 --lambda 1 --alpha 0.2 --t-end 500
 critical_long_0.43_a0.15 --flow shear --ca 0.43 --lambda 1 --alpha 0.15 --t-end 300
+critical_long_0.47 --flow shear --ca 0.47 --lambda 1 --alpha 0.2 --t-end 300
+critical_long_0.48 --flow shear --ca 0.48 --lambda 1 --alpha 0.2 --t-end 300
 critical_long_0.50 --flow shear --ca 0.50 --lambda 1 --alpha 0.2 --t-end 300
+critical_long_0.43_a0.1 --flow shear --ca 0.43 --lambda 1 --alpha 0.1 --t-end 300
 EOF
 }
 
@@ -83,7 +86,8 @@ group() {
     fig3fine) echo fig3a_a0.2 fig3b_a0.2 ;;
     critical) echo critical_0.40 critical_0.43 ;;
     criticallong) echo critical_long_0.42 critical_long_0.43 critical_long_0.45 \
-      critical_long_0.43_a0.15 critical_long_0.50 ;;
+      critical_long_0.43_a0.15 critical_long_0.43_a0.1 critical_long_0.47 critical_long_0.48 \
+      critical_long_0.50 ;;
     all) echo "$(group small) $(group highlambdafine) $(group trendfine) $(group strainfine)" \
       "$(group resolution) $(group timestep) $(group critical) $(group fig3)" ;;
     *) echo "$1" ;;
