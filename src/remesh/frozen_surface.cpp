@@ -19,13 +19,17 @@ constexpr double kOutside = 1e-2;
 constexpr double kNearPlane = 0.05;
 
 // Barycentric coordinates of the projection of p onto the plane of (a, b, c).
-Vec3 barycentric(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
-  const Vec3 n = (b - a).cross(c - a);
+// n = (b - a) x (c - a), passed where the caller needs it too.
+Vec3 barycentric(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& n) {
   const double nn = n.squaredNorm();
   if (!(nn > 0)) return Vec3(1.0 / 3, 1.0 / 3, 1.0 / 3);
   const double wa = (c - b).cross(p - b).dot(n) / nn;
   const double wb = (a - c).cross(p - c).dot(n) / nn;
   return Vec3(wa, wb, 1.0 - wa - wb);
+}
+
+Vec3 barycentric(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  return barycentric(p, a, b, c, (b - a).cross(c - a));
 }
 
 }  // namespace
@@ -72,11 +76,11 @@ SurfaceLocation FrozenSurface::locate(const Vec3& p, index_t hint, index_t face_
     const Vec3& a = mesh_.position(mesh_.corner(face_hint, 0));
     const Vec3& c1 = mesh_.position(mesh_.corner(face_hint, 1));
     const Vec3& c2 = mesh_.position(mesh_.corner(face_hint, 2));
-    const Vec3 b = barycentric(p, a, c1, c2);
+    const Vec3 nrm = (c1 - a).cross(c2 - a);
+    const Vec3 b = barycentric(p, a, c1, c2, nrm);
     // Inside, and near the plane: the prisms over neighbouring triangles
     // overlap only within about the height times their dihedral angle, so
     // there the triangle is the one the walk would find (or as good).
-    const Vec3 nrm = (c1 - a).cross(c2 - a);
     const double height = std::abs(nrm.dot(p - a));  // times |nrm|
     const double edge2 =
         std::max({(c1 - a).squaredNorm(), (c2 - c1).squaredNorm(), (a - c2).squaredNorm()});
@@ -204,7 +208,7 @@ SurfacePoint FrozenSurface::project(const Vec3& p, index_t hint, index_t face_hi
         loc.bary = bq;
         break;
       }
-      const SurfaceLocation again = locate(q, loc.vertex, loc.face);
+      const SurfaceLocation again = locate(q, loc.vertex);  // q is outside loc.face
       if (again.face == loc.face) {
         loc = again;
         break;

@@ -31,6 +31,10 @@ struct NodeState {
     kappa.resize(m, 0.0);
     normal.resize(m, Vec3::UnitZ());
   }
+  /// The frozen surface's point near x, searched from node v's hints.
+  SurfacePoint project(const FrozenSurface& frozen, index_t v, const Vec3& x) const {
+    return frozen.project(x, hint[v], face[v]);
+  }
   /// Stores a query result for node v (and moves nothing).
   void sample(index_t v, const SurfacePoint& s) {
     hint[v] = s.loc.vertex;

@@ -112,7 +112,7 @@ long add_nodes(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeState& state,
     for (int k = 0; k < 3; ++k) {
       const index_t a = mesh.corner(f, k), b = mesh.corner(f, (k + 1) % 3);
       sp[k] =
-          frozen.project(0.5 * (mesh.position(a) + mesh.position(b)), state.hint[a], state.face[a]);
+          state.project(frozen, a, 0.5 * (mesh.position(a) + mesh.position(b)));
       p[k] = sp[k].point;
     }
     std::array<index_t, 3> w;

@@ -15,7 +15,7 @@ void project_all(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeState& stat
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
   for (index_t v = 0; v < n; ++v) errors.run([&] {
     if (mesh.vertex_deleted(v)) return;
-    const SurfacePoint s = frozen.project(mesh.position(v), state.hint[v], state.face[v]);
+    const SurfacePoint s = state.project(frozen, v, mesh.position(v));
     mesh.set_position(v, s.point);
     state.sample(v, s);
   });
@@ -108,8 +108,7 @@ RelaxResult relax_global(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeSta
     for (index_t v = 0; v < n; ++v) errors.run([&] {
       if (mesh.vertex_deleted(v)) return;
       x0[v] = mesh.position(v);
-      const SurfacePoint s = frozen.project(x0[v] + len[v].move(opt.step, v1[v]), state.hint[v],
-                                            state.face[v]);
+      const SurfacePoint s = state.project(frozen, v, x0[v] + len[v].move(opt.step, v1[v]));
       mesh.set_position(v, s.point);
       state.sample(v, s);
     });
@@ -124,8 +123,7 @@ RelaxResult relax_global(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeSta
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
     for (index_t v = 0; v < n; ++v) errors.run([&] {
       if (mesh.vertex_deleted(v)) return;
-      const SurfacePoint s = frozen.project(x0[v] + len[v].move(opt.step, v1[v]), state.hint[v],
-                                            state.face[v]);
+      const SurfacePoint s = state.project(frozen, v, x0[v] + len[v].move(opt.step, v1[v]));
       mesh.set_position(v, s.point);
       state.sample(v, s);
     });
@@ -144,7 +142,7 @@ RelaxResult relax_global(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeSta
 #pragma omp parallel for schedule(static) reduction(+ : reverted) if (n > kParallelMin)
       for (index_t v = 0; v < n; ++v) errors.run([&] {
         if (!revert[v]) return;
-        const SurfacePoint s = frozen.project(x0[v], state.hint[v], state.face[v]);
+        const SurfacePoint s = state.project(frozen, v, x0[v]);
         mesh.set_position(v, s.point);
         state.sample(v, s);
         was_held[v] = 1;
@@ -253,8 +251,7 @@ RelaxResult relax_active(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeSta
       for (index_t i = 0; i < nm; ++i) errors.run([&] {
         const index_t v = s.moving[i];
         const SurfacePoint p =
-            frozen.project(s.x0[v] + s.len[v].move(opt.step, s.v1[v]), state.hint[v],
-                           state.face[v]);
+            state.project(frozen, v, s.x0[v] + s.len[v].move(opt.step, s.v1[v]));
         mesh.set_position(v, p.point);
         state.sample(v, p);
       });
@@ -267,8 +264,7 @@ RelaxResult relax_active(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeSta
       for (index_t i = 0; i < nm; ++i) errors.run([&] {
         const index_t v = s.moving[i];
         const SurfacePoint p =
-            frozen.project(s.x0[v] + s.len[v].move(opt.step, s.v1[v]), state.hint[v],
-                           state.face[v]);
+            state.project(frozen, v, s.x0[v] + s.len[v].move(opt.step, s.v1[v]));
         mesh.set_position(v, p.point);
         state.sample(v, p);
         s.held[v] = 0;
@@ -291,7 +287,7 @@ RelaxResult relax_active(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeSta
         for (index_t i = 0; i < nm; ++i) errors.run([&] {
           const index_t v = s.moving[i];
           if (!s.revert[v]) return;
-          const SurfacePoint p = frozen.project(s.x0[v], state.hint[v], state.face[v]);
+          const SurfacePoint p = state.project(frozen, v, s.x0[v]);
           mesh.set_position(v, p.point);
           state.sample(v, p);
           s.held[v] = 1;
@@ -335,7 +331,7 @@ RelaxResult relax_local(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeStat
       const index_t v = nodes[i];
       s.x0[i] = mesh.position(v);
       const SurfacePoint p =
-          frozen.project(s.x0[i] + s.len[i].move(opt.step, s.v1[i]), state.hint[v], state.face[v]);
+          state.project(frozen, v, s.x0[i] + s.len[i].move(opt.step, s.v1[i]));
       mesh.set_position(v, p.point);
       state.sample(v, p);
     }
@@ -346,7 +342,7 @@ RelaxResult relax_local(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeStat
     }
     for (std::size_t i = 0; i < m; ++i) {
       const index_t v = nodes[i];
-      const SurfacePoint p = frozen.project(s.x1[i], state.hint[v], state.face[v]);
+      const SurfacePoint p = state.project(frozen, v, s.x1[i]);
       mesh.set_position(v, p.point);
       state.sample(v, p);
     }
@@ -356,7 +352,7 @@ RelaxResult relax_local(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeStat
         const index_t v = nodes[i];
         if ((mesh.position(v) - s.x0[i]).squaredNorm() > 0 &&
             step_folds(mesh, state, v, s.fold0[i])) {
-          const SurfacePoint p = frozen.project(s.x0[i], state.hint[v], state.face[v]);
+          const SurfacePoint p = state.project(frozen, v, s.x0[i]);
           mesh.set_position(v, p.point);
           state.sample(v, p);
           ++reverted;
