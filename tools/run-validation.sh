@@ -8,7 +8,9 @@
 # CASE is a name (--list) or a group: small (the small-Ca checks: taylor,
 # highlambda, trend, strain; about 1.5 CPU minutes), highlambdafine,
 # trendfine, strainfine, resolution, timestep, critical, criticallong (to
-# t = 500 or 300, no steady stop: 10-60 CPU minutes each), fig3, fig3fine, all
+# t = 500 or 300, no steady stop: 10-60 CPU minutes each), criticalchecks
+# (time step and axisymmetric strain near the critical Ca: 2-8 CPU minutes
+# each), fig3, fig3fine, all
 # (hours of CPU). Each run appends one line to OUTDIR/results.csv (N, steps,
 # t, D against small-deformation theory, angle, volume change, tip
 # curvature, wall and CPU seconds) and prints it.
@@ -66,6 +68,11 @@ critical_long_0.47 --flow shear --ca 0.47 --lambda 1 --alpha 0.2 --t-end 300
 critical_long_0.48 --flow shear --ca 0.48 --lambda 1 --alpha 0.2 --t-end 300
 critical_long_0.50 --flow shear --ca 0.50 --lambda 1 --alpha 0.2 --t-end 300
 critical_long_0.43_a0.1 --flow shear --ca 0.43 --lambda 1 --alpha 0.1 --t-end 300
+critical_long_0.46 --flow shear --ca 0.46 --lambda 1 --alpha 0.2 --t-end 300
+critical_dt1_0.43 --flow shear --ca 0.43 --lambda 1 --alpha 0.2 --t-end 60 --dt-factor 1
+critical_dt0.25_0.43 --flow shear --ca 0.43 --lambda 1 --alpha 0.2 --t-end 60 --dt-factor 0.25
+critical_strain_0.12 --flow strain --ca 0.12 --lambda 1 --alpha 0.2 --t-end 80
+critical_strain_0.13 --flow strain --ca 0.13 --lambda 1 --alpha 0.2 --t-end 40
 EOF
 }
 
@@ -87,7 +94,9 @@ group() {
     critical) echo critical_0.40 critical_0.43 ;;
     criticallong) echo critical_long_0.42 critical_long_0.43 critical_long_0.45 \
       critical_long_0.43_a0.15 critical_long_0.43_a0.1 critical_long_0.47 critical_long_0.48 \
-      critical_long_0.50 ;;
+      critical_long_0.50 critical_long_0.46 ;;
+    criticalchecks) echo critical_dt1_0.43 critical_dt0.25_0.43 critical_strain_0.12 \
+      critical_strain_0.13 ;;
     all) echo "$(group small) $(group highlambdafine) $(group trendfine) $(group strainfine)" \
       "$(group resolution) $(group timestep) $(group critical) $(group fig3)" ;;
     *) echo "$1" ;;
@@ -99,7 +108,7 @@ while [ $# -gt 0 ]; do
   case "$1" in
     -o) outdir=$2; shift 2 ;;
     --list) cases; exit 0 ;;
-    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,18p' "$0"; exit 0 ;;
     *) for n in $(group "$1"); do names+=("$n"); done; shift ;;
   esac
 done
