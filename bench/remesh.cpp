@@ -10,7 +10,9 @@
 // Prints one line per run: nodes, target, quality, timing. Environment:
 // BENCH_TRACE=1 prints every pass, BENCH_PASSES caps the passes,
 // BENCH_BULK_RELAX sets RestructureTuning::bulk_relax_iterations;
-// BENCH_PLAIN_FITS gives the frozen surface the paper's one-ring paraboloids.
+// BENCH_PLAIN_FITS gives the frozen surface the paper's one-ring paraboloids;
+// BENCH_ROUNDS=1 makes one restructure() call instead of asm_restructure's
+// rounds (its repeat on its own output, remesh/restructure_rounds.hpp).
 #include <omp.h>
 
 #include <cmath>
@@ -22,10 +24,16 @@
 #include "../tests/unit/remesh_test_util.hpp"
 #include "core/error.hpp"
 #include "core/generators.hpp"
+#include "remesh/restructure_rounds.hpp"
 
 using namespace asmesh;
 
 namespace {
+
+int rounds() {
+  const char* e = std::getenv("BENCH_ROUNDS");
+  return e ? std::atoi(e) : kMaxRestructureRounds;
+}
 
 SurfaceMesh star(int level) {
   return make_star(level, Vec3::Zero(), [](const double* d, std::size_t n, double* r) {
@@ -83,7 +91,7 @@ void run(const char* name, SurfaceMesh m, double alpha, double c2 = 0) {
     };
   const double cpu0 = cpu_seconds();
   try {
-    r = restructure(m, p, {}, tuning, &r);
+    r = rounds() > 1 ? restructure_stable(m, p, tuning, &r) : restructure(m, p, {}, tuning, &r);
   } catch (const Error& e) {
     std::printf("%s: error %s\n", name, e.what());
   }

@@ -40,6 +40,7 @@
 #include "../tests/unit/remesh_test_util.hpp"
 #include "core/error.hpp"
 #include "core/generators.hpp"
+#include "remesh/restructure_rounds.hpp"
 
 namespace PMP = CGAL::Polygon_mesh_processing;
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
@@ -171,7 +172,7 @@ void run_case(const std::string& shape, int level, double nodes) {
   RestructureReport r;
   Clock t0 = now();
   try {
-    r = restructure(ours, p, {}, {}, &r);
+    r = restructure_stable(ours, p, {}, &r);
   } catch (const Error& e) {
     std::printf("asmesh: %s\n", e.what());
   }
@@ -181,7 +182,7 @@ void run_case(const std::string& shape, int level, double nodes) {
   RestructureReport r2;
   t0 = now();
   try {
-    r2 = restructure(ours2, p, {}, {}, &r2);
+    r2 = restructure_stable(ours2, p, {}, &r2);
   } catch (const Error& e) {
     std::printf("asmesh again: %s\n", e.what());
   }

@@ -515,6 +515,11 @@ typedef struct asm_restructure_report {
  * GAP_COEFFICIENT, MAX_PASSES, MAX_THREADS, MAX_VERTICES. report may be NULL;
  * it is written on success and on ASM_E_NOT_CONVERGED only. The velocities
  * asm_step keeps for its next warm start are interpolated to the new nodes.
+ * The call repeats itself on its own output while a round adds and removes
+ * more than 1 % of the nodes (at most 3 rounds; the report sums them, and
+ * MAX_PASSES caps each), so that restructuring the result again changes
+ * under 1 % of it; callbacks are called once, later rounds interpolate
+ * their lengths.
  *
  * Errors (mesh unchanged): ASM_E_INVALID_ARGUMENT, ASM_E_CALLBACK (a callback
  * failed or returned a length <= 0 or NaN; the message names the vertex),

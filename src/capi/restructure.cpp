@@ -1,6 +1,7 @@
 // asm_restructure and the mesh's length-scale callbacks
 // (asm_mesh_add_length_scale, asm_mesh_clear_length_scales).
 #include "capi/restructure_call.hpp"
+#include "remesh/restructure_rounds.hpp"
 
 using asmesh::fail;
 using asmesh::capi::guarded;
@@ -36,8 +37,9 @@ ASM_API asm_status asm_restructure(asm_mesh* mesh, const asm_params* params,
     if (report) asmesh::capi::check_struct_size(report->struct_size, "report");
     asmesh::RestructureReport on_failure;
     try {
-      const asmesh::RestructureReport r = asmesh::capi::restructure_mesh(
-          *mesh, asmesh::capi::params_or_default(params), &on_failure);
+      const asmesh::RestructureReport r =
+          asmesh::capi::restructure_mesh(*mesh, asmesh::capi::params_or_default(params),
+                                         &on_failure, asmesh::kMaxRestructureRounds);
       if (report) asmesh::capi::fill_restructure_report(report, r);
     } catch (const asmesh::Error& e) {
       // Not converged: the restructured mesh is in place; say how far it got.

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "geometry/vertex_geometry.hpp"
+#include "remesh/restructure_rounds.hpp"
 
 namespace asmesh::capi {
 
@@ -60,6 +61,51 @@ class WarmVelocityCarrier {
 
  private:
   asm_mesh& mesh_;
+  bool added_ = false;
+};
+
+// Carries the hosts' length scales of one round to the nodes of its output,
+// for the next round (restructure_mesh with max_rounds > 1): the callbacks
+// are called once per asm_restructure, on the nodes the host gave (hosts
+// fill their own per-node arrays for them), so a later round gets them
+// interpolated like any vertex field. Stored as 1/L (0 for no bound, which
+// interpolates), in a temporary "asm_" field removed on every path out.
+class LengthCarrier {
+ public:
+  LengthCarrier(SurfaceMesh& mesh, const std::vector<double>& user_L) : mesh_(mesh) {
+    if (user_L.empty() || mesh.find_field(kUserLengthField)) return;
+    FieldData f;
+    f.name = kUserLengthField;
+    f.components = 1;
+    f.flags = 0;
+    f.values.resize(user_L.size());
+    for (std::size_t i = 0; i < user_L.size(); ++i) f.values[i] = 1.0 / user_L[i];
+    mesh.fields().push_back(std::move(f));
+    added_ = true;
+  }
+  ~LengthCarrier() { take(); }
+  /// The carried lengths on the mesh's current vertex slots (empty if none),
+  /// the field removed.
+  std::vector<double> take() {
+    std::vector<double> L;
+    if (!added_) return L;
+    auto& fs = mesh_.fields();
+    for (auto it = fs.begin(); it != fs.end(); ++it)
+      if (it->name == kUserLengthField) {
+        L = std::move(it->values);
+        fs.erase(it);
+        break;
+      }
+    added_ = false;
+    for (double& x : L) x = x > 0 ? 1.0 / x : std::numeric_limits<double>::infinity();
+    return L;
+  }
+  LengthCarrier(const LengthCarrier&) = delete;
+  LengthCarrier& operator=(const LengthCarrier&) = delete;
+
+ private:
+  static constexpr const char* kUserLengthField = "asm_user_length";
+  SurfaceMesh& mesh_;
   bool added_ = false;
 };
 
@@ -121,12 +167,39 @@ std::vector<double> user_length_scales(const asm_mesh& mesh) {
 }
 
 RestructureReport restructure_mesh(asm_mesh& mesh, const Params& params,
-                                   RestructureReport* report_on_failure) {
-  RestructureInputs inputs;
-  // Callbacks first: they see the mesh exactly as the host left it.
-  inputs.user_L = user_length_scales(mesh);
-  WarmVelocityCarrier carrier(mesh);
-  return restructure(mesh.mesh, params, inputs, RestructureTuning{}, report_on_failure);
+                                   RestructureReport* report_on_failure, int max_rounds) {
+  // Callbacks first: they see the mesh exactly as the host left it, once per
+  // call; later rounds get their values carried to the new nodes.
+  std::vector<double> user_L = user_length_scales(mesh);
+  const auto one_round = [&](RestructureReport* on_failure) {
+    RestructureInputs inputs;
+    inputs.user_L = std::move(user_L);
+    user_L.clear();
+    LengthCarrier lengths(mesh.mesh, max_rounds > 1 ? inputs.user_L : std::vector<double>{});
+    WarmVelocityCarrier carrier(mesh);
+    const RestructureReport r =
+        restructure(mesh.mesh, params, inputs, RestructureTuning{}, on_failure);
+    user_L = lengths.take();
+    return r;
+  };
+  if (max_rounds <= 1) return one_round(report_on_failure);
+  // Strong guarantee over all rounds: a later round that fails (other than
+  // by its pass cap) puts back the mesh the host gave.
+  SurfaceMesh saved_mesh = mesh.mesh;
+  std::vector<double> saved_warm = mesh.warm_velocity;
+  try {
+    return restructure_rounds(max_rounds, one_round, report_on_failure);
+  } catch (const Error& e) {
+    if (e.status() != ASM_E_NOT_CONVERGED) {
+      mesh.mesh = std::move(saved_mesh);
+      mesh.warm_velocity = std::move(saved_warm);
+    }
+    throw;
+  } catch (...) {
+    mesh.mesh = std::move(saved_mesh);
+    mesh.warm_velocity = std::move(saved_warm);
+    throw;
+  }
 }
 
 void check_struct_size(std::size_t struct_size, const char* what) {

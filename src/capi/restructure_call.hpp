@@ -37,9 +37,12 @@ void check_struct_size(std::size_t struct_size, const char* what);
 /// Restructures mesh.mesh with the callbacks' length scales (strong
 /// guarantee as restructure(); on ASM_E_NOT_CONVERGED the restructured mesh
 /// is swapped in and *report_on_failure filled). Keeps mesh.warm_velocity
-/// consistent: carried to the new nodes when it was set.
+/// consistent: carried to the new nodes when it was set. With max_rounds > 1
+/// the call is repeated on its own output while a round changes more than
+/// 1 % of the nodes (remesh/restructure_rounds.hpp; asm_restructure), the
+/// callbacks evaluated anew on each round's input; asm_step does one round.
 RestructureReport restructure_mesh(asm_mesh& mesh, const Params& params,
-                                   RestructureReport* report_on_failure);
+                                   RestructureReport* report_on_failure, int max_rounds = 1);
 
 /// Copies a report into the C struct, at most out->struct_size bytes
 /// (check_struct_size first; out->struct_size is left as it was).

@@ -190,6 +190,37 @@ static void test_again_changes_little(void** state) {
   asm_mesh_destroy(m);
 }
 
+/* The issue's "restructuring an already restructured mesh changes little:
+ * under 1 % of nodes added or removed", on the inputs where one engine call
+ * did not meet it (docs/remesher.md, "Rounds"; measured 2026-12-22 with a
+ * single call: 26 %, 12 %, 4.8 %, 7.8 %; asm_restructure now repeats itself
+ * on its own output while a round changes more than 1 %): ellipsoids far
+ * from their targets, refined from coarse inputs or coarsened at alpha 0.3,
+ * where the output's own fits see the surface differently from the input's. */
+static void test_again_changes_little_on_ellipsoids(void** state) {
+  static const struct {
+    int32_t level;
+    double c, alpha;
+  } cases[] = {{4, 4.0, 0.3}, {2, 4.0, 0.2}, {2, 2.0, 0.2}, {3, 2.0, 0.3}};
+  size_t k;
+  (void)state;
+  for (k = 0; k < sizeof cases / sizeof cases[0]; ++k) {
+    asm_mesh* m = NULL;
+    asm_params* p = params_alpha(cases[k].alpha);
+    asm_restructure_report r1 = new_report(), r2 = new_report();
+    TU_OK(asm_mesh_create_ellipsoid(&m, cases[k].level, 1.0, 1.0, cases[k].c, NULL));
+    TU_OK(asm_restructure(m, p, &r1));
+    TU_OK(asm_restructure(m, p, &r2));
+    assert_int_equal(r2.converged, 1);
+    if ((double)(r2.nodes_added + r2.nodes_removed) > 0.01 * (double)r2.nodes_out)
+      fail_msg("1:1:%g from level %d at alpha %g: %lld -> %lld nodes, then +%lld -%lld", cases[k].c,
+               (int)cases[k].level, cases[k].alpha, (long long)r1.nodes_in,
+               (long long)r1.nodes_out, (long long)r2.nodes_added, (long long)r2.nodes_removed);
+    asm_params_destroy(p);
+    asm_mesh_destroy(m);
+  }
+}
+
 /* History independence (Sec. 2: the mesh depends on the shape, not on how
  * it was reached): the ellipsoid 1:1:2 at alpha 0.2 from the generator's
  * level-3 mesh and from the same connectivity with every node moved
@@ -523,6 +554,25 @@ static void test_node_cap(void** state) {
   asm_mesh_destroy(m);
 }
 
+/* A later round that fails puts back the mesh the host gave: the 1:1:4
+ * ellipsoid of level 4 at alpha 0.3 needs about 467 nodes by its input's
+ * fits (the first round's check passes: 467 x 1.05 <= 495) and about 500 by
+ * the first round's output (the second round's check fails). */
+static void test_failed_round_keeps_the_mesh(void** state) {
+  asm_mesh* m = NULL;
+  asm_params* p = params_alpha(0.3);
+  snapshot s;
+  (void)state;
+  TU_OK(asm_mesh_create_ellipsoid(&m, 4, 1.0, 1.0, 4.0, NULL));
+  s = take(m);
+  TU_OK(asm_params_set_int(p, ASM_PARAM_MAX_VERTICES, 495));
+  TU_EXPECT_ERROR(asm_restructure(m, p, NULL), ASM_E_LIMIT, "max_vertices");
+  expect_same(&s, m);
+  drop(&s);
+  asm_params_destroy(p);
+  asm_mesh_destroy(m);
+}
+
 static void test_not_converged(void** state) {
   asm_mesh *m = tu_sphere(2, 1.0, NULL), *copy = NULL;
   asm_params* p = params_alpha(0.2);
@@ -828,12 +878,14 @@ int main(void) {
       cmocka_unit_test(test_sphere_alpha02),
       cmocka_unit_test(test_refinement_report),
       cmocka_unit_test(test_again_changes_little),
+      cmocka_unit_test(test_again_changes_little_on_ellipsoids),
       cmocka_unit_test(test_history_independence),
       cmocka_unit_test(test_callback_refines_a_hemisphere),
       cmocka_unit_test(test_callback_errors),
       cmocka_unit_test(test_length_scale_registration),
       cmocka_unit_test(test_bad_params),
       cmocka_unit_test(test_node_cap),
+      cmocka_unit_test(test_failed_round_keeps_the_mesh),
       cmocka_unit_test(test_not_converged),
       cmocka_unit_test(test_report_prefix),
       cmocka_unit_test(test_geometry_components),
