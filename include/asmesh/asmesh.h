@@ -516,10 +516,10 @@ typedef struct asm_restructure_report {
  * it is written on success and on ASM_E_NOT_CONVERGED only. The velocities
  * asm_step keeps for its next warm start are interpolated to the new nodes.
  * The call repeats itself on its own output while a round adds and removes
- * more than 1 % of the nodes (at most 3 rounds; the report sums them, and
- * MAX_PASSES caps each), so that restructuring the result again changes
- * under 1 % of it; callbacks are called once, later rounds interpolate
- * their lengths.
+ * more than 1 % of the nodes or reaches its pass cap (at most 3 rounds; the
+ * report sums them, and MAX_PASSES caps each), so that restructuring the
+ * result again changes under 1 % of it; callbacks are called once, later
+ * rounds interpolate their lengths.
  *
  * Errors (mesh unchanged): ASM_E_INVALID_ARGUMENT, ASM_E_CALLBACK (a callback
  * failed or returned a length <= 0 or NaN; the message names the vertex),
@@ -528,8 +528,9 @@ typedef struct asm_restructure_report {
  * triangles, a surface's volume off by more than a factor 4 -- because the
  * input does not resolve its own surface: "restructuring this mesh failed"),
  * ASM_E_LIMIT (the target node count exceeds ASM_PARAM_MAX_VERTICES; checked
- * before refining). ASM_E_NOT_CONVERGED: the pass cap was reached; the mesh
- * IS restructured (valid, not fully equilibrated) and the report filled.
+ * before refining). ASM_E_NOT_CONVERGED: the last round reached the pass cap;
+ * the mesh IS restructured (valid, not fully equilibrated) and the report
+ * filled.
  */
 ASM_API asm_status asm_restructure(asm_mesh *mesh, const asm_params *params,
                                    asm_restructure_report *report);

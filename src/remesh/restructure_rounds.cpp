@@ -1,5 +1,7 @@
 #include "remesh/restructure_rounds.hpp"
 
+#include <string>
+
 #include "core/error.hpp"
 
 namespace asmesh {
@@ -36,21 +38,42 @@ void merge_rounds(RestructureReport& total, const RestructureReport& next) {
 RestructureReport restructure_rounds(
     int max_rounds, const std::function<RestructureReport(RestructureReport*)>& round,
     RestructureReport* report_on_failure) {
-  // The first round's ASM_E_NOT_CONVERGED leaves with its own report.
-  RestructureReport last = round(report_on_failure);
-  RestructureReport total = last;
-  for (int k = 1; k < max_rounds && !changed_little(last); ++k) {
+  // One round; a pass cap reached (ASM_E_NOT_CONVERGED: the valid,
+  // restructured mesh is in place) yields its report and message.
+  std::string capped;
+  const auto run = [&](RestructureReport& out) {
     RestructureReport failed;
     try {
-      last = round(&failed);
+      out = round(&failed);
+      capped.clear();
     } catch (const Error& e) {
-      if (e.status() == ASM_E_NOT_CONVERGED && report_on_failure) {
-        merge_rounds(total, failed);
-        *report_on_failure = total;
-      }
-      throw;
+      if (e.status() != ASM_E_NOT_CONVERGED) throw;
+      out = failed;
+      capped = e.what();
+    }
+  };
+  RestructureReport last, total;
+  run(last);
+  total = last;
+  // Another round while the last one changed much or hit its cap: re-frozen
+  // on that round's own (valid) output, the passes usually finish.
+  for (int k = 1; k < max_rounds && (!capped.empty() || !changed_little(last)); ++k) {
+    const bool after_cap = !capped.empty();
+    try {
+      run(last);
+    } catch (const Error&) {
+      // A round after a capped one is a try: if its fits refuse the capped
+      // round's output (far from equilibrium: a tiny MAX_PASSES), that
+      // output stands, as the capped round's ASM_E_NOT_CONVERGED (the mesh
+      // is unchanged by the failed round).
+      if (!after_cap) throw;
+      break;
     }
     merge_rounds(total, last);
+  }
+  if (!capped.empty()) {
+    if (report_on_failure) *report_on_failure = total;
+    throw Error(ASM_E_NOT_CONVERGED, capped);
   }
   return total;
 }

@@ -8,7 +8,8 @@
 // 1:1:4 ellipsoid at alpha 0.3; docs/remesher.md, "Rounds"). The issue's
 // criterion is that restructuring a restructured mesh changes under 1 % of
 // its nodes, so asm_restructure repeats the call on its own output while
-// the last one changed more than that, up to a cap. (A cheaper test, the
+// the last one changed more than that or reached its pass cap, up to a cap
+// on rounds. (A cheaper test, the
 // output's own node budget against the one it was built to, missed local
 // changes: 5 of 52 cases still changed 1.1-2.1 % on the next call; the
 // verifying round costs 11-25 % of a 4x refinement.) Each round is a whole
@@ -39,11 +40,18 @@ void merge_rounds(RestructureReport& total, const RestructureReport& next);
 
 /// \brief Runs `round` (one restructure() of the current mesh, writing its
 ///        report on ASM_E_NOT_CONVERGED to the pointer it is given) while the
-///        last round changed more than kStableChange of its nodes, at most
-///        `max_rounds` times; returns the merged report.
-/// Errors propagate as `round` throws them; on ASM_E_NOT_CONVERGED
-/// `*report_on_failure` gets the merged report. The caller restores its mesh
-/// if it needs the strong guarantee over all rounds.
+///        last round changed more than kStableChange of its nodes or reached
+///        its pass cap, at most `max_rounds` times; returns the merged report.
+/// A round that reaches its pass cap leaves a valid restructured mesh; the
+/// next round starts from it with fresh fits (measured: every such first
+/// round of the star from 42 and 162 nodes converged in its second round).
+/// Only if the last round reached its cap is ASM_E_NOT_CONVERGED thrown
+/// (its message), `*report_on_failure` given the merged report; a round
+/// after a capped one that fails otherwise ends the rounds the same way,
+/// with the capped round's mesh and report (round() leaves the mesh as it
+/// was on such errors). Other errors propagate as `round` throws them; the
+/// caller restores its mesh if it needs the strong guarantee over all
+/// rounds.
 RestructureReport restructure_rounds(
     int max_rounds, const std::function<RestructureReport(RestructureReport*)>& round,
     RestructureReport* report_on_failure);

@@ -585,7 +585,9 @@ static void test_not_converged(void** state) {
   TU_EXPECT_ERROR(asm_restructure(m, p, &r), ASM_E_NOT_CONVERGED, "did not converge");
   check_report(&r, m, 162);
   assert_int_equal(r.converged, 0);
-  assert_int_equal(r.passes, 1); /* the cap holds exactly */
+  /* The cap holds exactly, in each of the 3 rounds (a round that reaches it
+   * is followed by another from its output: docs/remesher.md, "Rounds"). */
+  assert_int_equal(r.passes, 3);
   assert_true(r.nodes_out > 162); /* restructured, only not equilibrated */
   /* The mesh is valid: its arrays pass asm_mesh_create's checks. */
   tu_arrays(m, &xyz, &nv, &tri, &nt);

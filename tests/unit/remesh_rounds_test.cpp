@@ -5,6 +5,7 @@
 // test_failed_round_keeps_the_mesh).
 #include <gtest/gtest.h>
 
+#include <string>
 #include <vector>
 
 #include "core/error.hpp"
@@ -65,28 +66,80 @@ TEST(RestructureRounds, StopsAfterARoundThatChangedLittleAndAtTheCap) {
   EXPECT_EQ(calls, 1u);
 }
 
-TEST(RestructureRounds, NotConvergedInALaterRoundReportsAllRounds) {
+TEST(RestructureRounds, APassCapIsFollowedByAnotherRound) {
+  // Round 1 reaches its cap (1000 -> 400), round 2 converges (400 -> 404).
+  std::size_t calls = 0;
+  const RestructureReport r = restructure_rounds(
+      3,
+      [&](RestructureReport* f) {
+        if (calls++ == 0) {
+          *f = round_report(1000, 400, 0, 600);
+          f->converged = false;
+          throw Error(ASM_E_NOT_CONVERGED, "pass cap");
+        }
+        return round_report(400, 400, 0, 0);
+      },
+      nullptr);
+  EXPECT_EQ(calls, 2u);
+  EXPECT_TRUE(r.converged);
+  EXPECT_EQ(r.nodes_in, 1000);
+  EXPECT_EQ(r.nodes_out, 400);
+  EXPECT_EQ(r.removed, 600);
+  EXPECT_EQ(r.passes, 4);
+}
+
+TEST(RestructureRounds, AFailedRoundAfterACapKeepsTheCappedResult) {
+  std::size_t calls = 0;
+  RestructureReport on_failure;
+  try {
+    restructure_rounds(
+        3,
+        [&](RestructureReport* f) -> RestructureReport {
+          if (calls++ == 0) {
+            *f = round_report(1000, 400, 0, 600);
+            f->converged = false;
+            throw Error(ASM_E_NOT_CONVERGED, "pass cap of round 1");
+          }
+          throw Error(ASM_E_INVALID_MESH, "folded");
+        },
+        &on_failure);
+    FAIL() << "no exception";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.status(), ASM_E_NOT_CONVERGED);
+    EXPECT_STREQ(e.what(), "pass cap of round 1");
+  }
+  EXPECT_EQ(calls, 2u);
+  EXPECT_EQ(on_failure.nodes_out, 400);
+  EXPECT_EQ(on_failure.passes, 2);
+}
+
+TEST(RestructureRounds, NotConvergedInTheLastRoundReportsAllRounds) {
+  // Round 1 converges with a big change; rounds 2 and 3 reach their caps.
   std::size_t calls = 0;
   RestructureReport on_failure;
   try {
     restructure_rounds(
         3,
         [&](RestructureReport* f) {
-          if (calls++ == 0) return round_report(1000, 400, 0, 600);
-          *f = round_report(400, 403, 3, 0);
+          const index_t in = calls == 0 ? 1000 : 400 + 3 * static_cast<index_t>(calls - 1);
+          if (calls++ == 0) return round_report(in, 400, 0, 600);
+          *f = round_report(in, in + 3, 3, 0);
           f->converged = false;
-          throw Error(ASM_E_NOT_CONVERGED, "pass cap");
+          throw Error(ASM_E_NOT_CONVERGED, "pass cap of round " + std::to_string(calls));
         },
         &on_failure);
     FAIL() << "no exception";
   } catch (const Error& e) {
     EXPECT_EQ(e.status(), ASM_E_NOT_CONVERGED);
+    EXPECT_STREQ(e.what(), "pass cap of round 3");
   }
-  EXPECT_EQ(calls, 2u);
+  EXPECT_EQ(calls, 3u);
   EXPECT_EQ(on_failure.nodes_in, 1000);
-  EXPECT_EQ(on_failure.nodes_out, 403);
-  EXPECT_EQ(on_failure.added, 3);
+  EXPECT_EQ(on_failure.nodes_out, 406);
+  EXPECT_EQ(on_failure.added, 6);
   EXPECT_EQ(on_failure.removed, 600);
+  EXPECT_EQ(on_failure.nodes_in + on_failure.added - on_failure.removed, on_failure.nodes_out);
+  EXPECT_EQ(on_failure.passes, 6);
   EXPECT_FALSE(on_failure.converged);
 }
 
