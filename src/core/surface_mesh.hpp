@@ -47,7 +47,9 @@ class SurfaceMesh {
   index_t face_count() const { return live_faces_; }
   index_t surface_count() const { return surface_count_; }
   bool vertex_deleted(index_t v) const { return out_[v] == kInvalid; }
-  bool face_deleted(index_t f) const { return corner_[3 * f] == kInvalid; }
+  bool face_deleted(index_t f) const {
+    return corner_[3 * static_cast<std::size_t>(f)] == kInvalid;
+  }
   bool is_compact() const;
 
   // ---- half-edge arithmetic -----------------------------------------------

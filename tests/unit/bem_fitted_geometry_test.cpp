@@ -67,7 +67,8 @@ BemSurfaceData exact_data(const SurfaceMesh& m) {
   std::vector<double> nrm(3 * n, 0.0), k(n, 0.0);
   for (index_t v = 0; v < m.vertex_slots(); ++v) {
     if (m.vertex_deleted(v)) continue;
-    const Vector3d p = m.position(v), q = exact_normal(p);
+    const Vector3d& p = m.position(v);
+    const Vector3d q = exact_normal(p);
     for (int a = 0; a < 3; ++a) nrm[3 * static_cast<std::size_t>(v) + a] = q[a];
     k[static_cast<std::size_t>(v)] = exact_kappa(p);
   }
