@@ -58,6 +58,7 @@ fig3b          --flow shear --ca 0.8 --lambda 0.01 --alpha 0.3 --steady 2e-4 --s
 fig3b_dt0.1    --flow shear --ca 0.8 --lambda 0.01 --alpha 0.3 --steady 2e-4 --steady-window 4 --t-max 8 --dt-factor 0.1
 fig3a_a0.2     --flow shear --ca 1.43 --lambda 3 --alpha 0.2 --steady 2e-4 --steady-window 4 --t-max 200
 fig3b_a0.2     --flow shear --ca 0.8 --lambda 0.01 --alpha 0.2 --steady 2e-4 --steady-window 4 --t-max 200
+fig3b_a0.15    --flow shear --ca 0.8 --lambda 0.01 --alpha 0.15 --steady 2e-4 --steady-window 4 --t-max 200
 critical_0.40  --flow shear --ca 0.40 --lambda 1 --alpha 0.2 --steady 1e-4 --steady-window 4 --t-max 300
 critical_0.43  --flow shear --ca 0.43 --lambda 1 --alpha 0.2 --steady 1e-4 --steady-window 4 --t-max 150
 critical_long_0.42 --flow shear --ca 0.42 --lambda 1 --alpha 0.2 --t-end 500
@@ -90,7 +91,7 @@ group() {
     resolution) echo shear0.3_a0.25 shear0.3_a0.2 shear0.3_a0.15 ;;
     small) echo "$(group taylor) $(group highlambda) $(group trend) $(group strain)" ;;
     fig3) echo fig3a fig3b ;;
-    fig3fine) echo fig3a_a0.2 fig3b_a0.2 ;;
+    fig3fine) echo fig3a_a0.2 fig3b_a0.2 fig3b_a0.15 ;;
     critical) echo critical_0.40 critical_0.43 ;;
     criticallong) echo critical_long_0.42 critical_long_0.43 critical_long_0.45 \
       critical_long_0.43_a0.15 critical_long_0.43_a0.1 critical_long_0.47 critical_long_0.48 \
