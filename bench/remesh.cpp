@@ -30,9 +30,10 @@ using namespace asmesh;
 
 namespace {
 
-int rounds() {
+// BENCH_ROUNDS=1: one restructure() call.
+bool one_round() {
   const char* e = std::getenv("BENCH_ROUNDS");
-  return e ? std::atoi(e) : kMaxRestructureRounds;
+  return e && std::atoi(e) == 1;
 }
 
 SurfaceMesh star(int level) {
@@ -91,7 +92,7 @@ void run(const char* name, SurfaceMesh m, double alpha, double c2 = 0) {
     };
   const double cpu0 = cpu_seconds();
   try {
-    r = rounds() > 1 ? restructure_stable(m, p, tuning, &r) : restructure(m, p, {}, tuning, &r);
+    r = one_round() ? restructure(m, p, {}, tuning, &r) : restructure_stable(m, p, tuning, &r);
   } catch (const Error& e) {
     std::printf("%s: error %s\n", name, e.what());
   }

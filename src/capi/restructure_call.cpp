@@ -18,95 +18,101 @@ namespace asmesh::capi {
 
 namespace {
 
-// Name of the temporary field that carries asm_mesh::warm_velocity through a
-// restructuring ("asm_" names are reserved: no host field can clash).
-const char* const kWarmVelocityField = "asm_warm_velocity";
-
-bool fit_usable(FitStatus s) { return s == FitStatus::kOk || s == FitStatus::kNotConverged; }
-
-// Moves the temporary warm-velocity field (if present) back into
-// mesh.warm_velocity and removes it from the mesh's fields, on every path out
-// of restructure_mesh. On success and on ASM_E_NOT_CONVERGED the field holds
-// the velocities interpolated at the new nodes; on any other error the mesh
-// is unchanged and the field holds the original values.
-class WarmVelocityCarrier {
+// A vertex field added to the mesh for one restructuring, so that the engine
+// carries it to the new nodes like any field ("asm_" names are reserved: no
+// host field can clash); removed on every path out. After a successful
+// restructuring (or ASM_E_NOT_CONVERGED) take() gives the values at the new
+// nodes; after any other error the mesh is unchanged and they are the ones given.
+class TemporaryField {
  public:
-  explicit WarmVelocityCarrier(asm_mesh& mesh) : mesh_(mesh) {
-    const std::size_t slots = static_cast<std::size_t>(mesh.mesh.vertex_slots());
-    if (mesh.warm_velocity.empty()) return;
-    if (mesh.warm_velocity.size() != 3 * slots || mesh.mesh.find_field(kWarmVelocityField)) {
-      mesh.warm_velocity.clear();  // stale: no longer matches the vertex set
-      return;
-    }
+  TemporaryField(SurfaceMesh& mesh, const char* name, int components, std::vector<double> values)
+      : mesh_(mesh), name_(name) {
+    if (values.empty() || mesh.find_field(name)) return;
     FieldData f;
-    f.name = kWarmVelocityField;
-    f.components = 3;
+    f.name = name;
+    f.components = components;
     f.flags = 0;
-    f.values = mesh.warm_velocity;  // copy: a bad_alloc here leaves everything as it was
-    mesh.mesh.fields().push_back(std::move(f));
+    f.values = std::move(values);
+    mesh.fields().push_back(std::move(f));
     added_ = true;
   }
-  ~WarmVelocityCarrier() {
-    if (!added_) return;
-    auto& fs = mesh_.mesh.fields();
+  ~TemporaryField() { take(); }
+  TemporaryField(const TemporaryField&) = delete;
+  TemporaryField& operator=(const TemporaryField&) = delete;
+
+  bool added() const { return added_; }
+  /// The field's values on the mesh's current vertex slots (empty if it was
+  /// not added), the field removed.
+  std::vector<double> take() {
+    std::vector<double> values;
+    if (!added_) return values;
+    auto& fs = mesh_.fields();
     for (auto it = fs.begin(); it != fs.end(); ++it)
-      if (it->name == kWarmVelocityField) {
-        mesh_.warm_velocity = std::move(it->values);
+      if (it->name == name_) {
+        values = std::move(it->values);
         fs.erase(it);
         break;
       }
+    added_ = false;
+    return values;
+  }
+
+ private:
+  SurfaceMesh& mesh_;
+  const char* name_;
+  bool added_ = false;
+};
+
+bool fit_usable(FitStatus s) { return s == FitStatus::kOk || s == FitStatus::kNotConverged; }
+
+const char* const kWarmVelocityField = "asm_warm_velocity";
+
+// asm_mesh::warm_velocity if it still matches the vertex set (else it is
+// stale and cleared), as the values to carry; a copy, so that a bad_alloc
+// here leaves everything as it was.
+std::vector<double> warm_velocity_to_carry(asm_mesh& mesh) {
+  const std::size_t slots = static_cast<std::size_t>(mesh.mesh.vertex_slots());
+  if (mesh.warm_velocity.size() != 3 * slots || mesh.mesh.find_field(kWarmVelocityField))
+    mesh.warm_velocity.clear();
+  return mesh.warm_velocity;
+}
+
+// Carries mesh.warm_velocity through a restructuring and puts it back, at the
+// new nodes where the restructuring went through, on every path out.
+class WarmVelocityCarrier {
+ public:
+  explicit WarmVelocityCarrier(asm_mesh& mesh)
+      : mesh_(mesh), field_(mesh.mesh, kWarmVelocityField, 3, warm_velocity_to_carry(mesh)) {}
+  ~WarmVelocityCarrier() {
+    if (field_.added()) mesh_.warm_velocity = field_.take();
   }
   WarmVelocityCarrier(const WarmVelocityCarrier&) = delete;
   WarmVelocityCarrier& operator=(const WarmVelocityCarrier&) = delete;
 
  private:
   asm_mesh& mesh_;
-  bool added_ = false;
+  TemporaryField field_;
 };
 
 // Carries the hosts' length scales of one round to the nodes of its output,
 // for the next round (restructure_mesh with max_rounds > 1): the callbacks
 // are called once per asm_restructure, on the nodes the host gave (hosts
 // fill their own per-node arrays for them), so a later round gets them
-// interpolated like any vertex field. Stored as 1/L (0 for no bound, which
-// interpolates), in a temporary "asm_" field removed on every path out.
+// interpolated like any vertex field. Carried as 1/L (0 for no bound, which
+// interpolates).
 class LengthCarrier {
  public:
-  LengthCarrier(SurfaceMesh& mesh, const std::vector<double>& user_L) : mesh_(mesh) {
-    if (user_L.empty() || mesh.find_field(kUserLengthField)) return;
-    FieldData f;
-    f.name = kUserLengthField;
-    f.components = 1;
-    f.flags = 0;
-    f.values.resize(user_L.size());
-    for (std::size_t i = 0; i < user_L.size(); ++i) f.values[i] = 1.0 / user_L[i];
-    mesh.fields().push_back(std::move(f));
-    added_ = true;
-  }
-  ~LengthCarrier() { take(); }
-  /// The carried lengths on the mesh's current vertex slots (empty if none),
-  /// the field removed.
-  std::vector<double> take() {
-    std::vector<double> L;
-    if (!added_) return L;
-    auto& fs = mesh_.fields();
-    for (auto it = fs.begin(); it != fs.end(); ++it)
-      if (it->name == kUserLengthField) {
-        L = std::move(it->values);
-        fs.erase(it);
-        break;
-      }
-    added_ = false;
-    for (double& x : L) x = x > 0 ? 1.0 / x : std::numeric_limits<double>::infinity();
-    return L;
-  }
-  LengthCarrier(const LengthCarrier&) = delete;
-  LengthCarrier& operator=(const LengthCarrier&) = delete;
+  LengthCarrier(SurfaceMesh& mesh, const std::vector<double>& user_L)
+      : field_(mesh, "asm_user_length", 1, inverses(user_L)) {}
+  /// The carried lengths on the mesh's current vertex slots (empty if none).
+  std::vector<double> take() { return inverses(field_.take()); }
 
  private:
-  static constexpr const char* kUserLengthField = "asm_user_length";
-  SurfaceMesh& mesh_;
-  bool added_ = false;
+  static std::vector<double> inverses(std::vector<double> x) {
+    for (double& v : x) v = v > 0 ? 1.0 / v : std::numeric_limits<double>::infinity();
+    return x;
+  }
+  TemporaryField field_;
 };
 
 }  // namespace

@@ -39,8 +39,9 @@ void check_struct_size(std::size_t struct_size, const char* what);
 /// is swapped in and *report_on_failure filled). Keeps mesh.warm_velocity
 /// consistent: carried to the new nodes when it was set. With max_rounds > 1
 /// the call is repeated on its own output while a round changes more than
-/// 1 % of the nodes (remesh/restructure_rounds.hpp; asm_restructure), the
-/// callbacks evaluated anew on each round's input; asm_step does one round.
+/// 1 % of the nodes or reaches its pass cap (remesh/restructure_rounds.hpp;
+/// asm_restructure); the callbacks are called once, on the host's mesh, and
+/// later rounds get their lengths interpolated; asm_step does one round.
 RestructureReport restructure_mesh(asm_mesh& mesh, const Params& params,
                                    RestructureReport* report_on_failure, int max_rounds = 1);
 
