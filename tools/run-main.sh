@@ -14,8 +14,8 @@
 #     examples/shapes.h) and renders it into OUTDIR/particle.
 #
 # ASMESH_ALPHA (default 0.2) sets the mesh resolution of the drop, and
-# ASMESH_STEADY (3e-4) the steady-state tolerance on |dD/dt| (over a window
-# of 2 time units). ASMESH_THREADS (default 1) caps the OpenMP threads: at
+# ASMESH_STEADY (3e-4) the steady-state tolerance on the rates of D and of
+# the drop's equivalent ellipsoid (over a window of 2 time units; docs/cli.md). ASMESH_THREADS (default 1) caps the OpenMP threads: at
 # about 600 nodes a second thread gains little, and on a loaded machine
 # spinning OpenMP threads made the run 5x slower (docs/validation.md).
 # ASMESH_SKIP_BUILD=1 reuses an existing build; ASMESH_SKIP_PARTICLE=1 skips

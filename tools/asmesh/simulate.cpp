@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "common.hpp"
+#include "steady.hpp"
 
 #ifndef ASMESH_CLI_TOOLS_DIR
 #define ASMESH_CLI_TOOLS_DIR ""
@@ -169,6 +170,7 @@ struct Shape {
   double max_curvature = 0.0;
   double l_min = 0.0;
   std::array<double, 3> centroid{};
+  std::array<double, 6> ellipsoid{};  ///< scaled_ellipsoid() (steady.hpp)
 };
 
 double dot3(const double* a, const double* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
@@ -271,6 +273,7 @@ Shape analyse(const Mesh& mesh, Flow flow, const Params& params) {
     ib = (iw + 2) % 3;
     if (semi[ib] > semi[il]) std::swap(il, ib);
   }
+  s.ellipsoid = scaled_ellipsoid(semi, e);
   s.length = semi[il];
   s.breadth = semi[ib];
   s.width = semi[iw];
@@ -301,42 +304,6 @@ Shape analyse(const Mesh& mesh, Flow flow, const Params& params) {
   s.deformation_extent =
       (s.length_extent - s.breadth_extent) / (s.length_extent + s.breadth_extent);
   return s;
-}
-
-// ------------------------------------------------------------ steady state ---
-
-/// Least-squares slope of d(t) over the samples [from, to).
-double slope(const std::vector<double>& t, const std::vector<double>& d, size_t from, size_t to) {
-  const double n = static_cast<double>(to - from);
-  double st = 0, sd = 0;
-  for (size_t i = from; i < to; ++i) {
-    st += t[i];
-    sd += d[i];
-  }
-  const double tm = st / n, dm = sd / n;
-  double num = 0, den = 0;
-  for (size_t i = from; i < to; ++i) {
-    num += (t[i] - tm) * (d[i] - dm);
-    den += (t[i] - tm) * (t[i] - tm);
-  }
-  return den > 0 ? num / den : std::numeric_limits<double>::infinity();
-}
-
-/// The steady-state test: the samples of the trailing window [t - W, t] (at
-/// least 6 per half, and the run at least W long) and each half of it have
-/// least-squares slopes |dD/dt| below tol. Returns the largest of the three
-/// slopes in magnitude (infinity while the window is not yet full).
-double window_rate(const std::vector<double>& t, const std::vector<double>& d, double window) {
-  if (t.empty() || t.back() - t.front() < window) return std::numeric_limits<double>::infinity();
-  const double t_now = t.back();
-  const size_t from = static_cast<size_t>(
-      std::lower_bound(t.begin(), t.end(), t_now - window * (1.0 + 1e-12)) - t.begin());
-  const size_t mid =
-      static_cast<size_t>(std::lower_bound(t.begin(), t.end(), t_now - 0.5 * window) - t.begin());
-  const size_t to = t.size();
-  if (mid - from < 6 || to - mid < 6) return std::numeric_limits<double>::infinity();
-  return std::max({std::fabs(slope(t, d, from, to)), std::fabs(slope(t, d, from, mid)),
-                   std::fabs(slope(t, d, mid, to))});
 }
 
 // ---------------------------------------------------------------- helpers ---
@@ -476,7 +443,8 @@ void write_row(std::FILE* f, const Row& r) {
 /// The run: everything a subcommand callback needs after parsing.
 class Simulation {
  public:
-  Simulation(const SimulateOptions& o, const CLI::App& sub) : o_(o), sub_(sub) {}
+  Simulation(const SimulateOptions& o, const CLI::App& sub)
+      : o_(o), sub_(sub), steady_(o.steady_window) {}
   void run();
 
  private:
@@ -500,7 +468,7 @@ class Simulation {
   int frames_ = 0;
   int64_t last_frame_step_ = -1;
   double volume0_ = 0, volume0_smooth_ = 0;
-  std::vector<double> hist_t_, hist_d_;
+  SteadyMonitor steady_;
   double rate_ = std::numeric_limits<double>::infinity();
   std::chrono::steady_clock::time_point start_;
   std::chrono::steady_clock::time_point last_progress_;
@@ -527,7 +495,7 @@ void Simulation::setup() {
   if (given("--t-end") && !(o_.t_end > 0 && std::isfinite(o_.t_end)))
     throw CommandError("--t-end must be a positive time", kExitUsage);
   if (given("--steady") && !(o_.steady > 0 && std::isfinite(o_.steady)))
-    throw CommandError("--steady must be a positive rate |dD/dt|", kExitUsage);
+    throw CommandError("--steady must be a positive rate", kExitUsage);
   if (!(o_.steady_window > 0 && std::isfinite(o_.steady_window)))
     throw CommandError("--steady-window must be a positive time", kExitUsage);
   if (!(o_.t_max > 0 && std::isfinite(o_.t_max)))
@@ -580,9 +548,7 @@ void Simulation::write_frame(const Row& r) {
 
 void Simulation::record(const Row& r) {
   write_row(csv_, r);
-  hist_t_.push_back(r.time);
-  hist_d_.push_back(r.shape.deformation);
-  if (o_.steady > 0) rate_ = window_rate(hist_t_, hist_d_, o_.steady_window);
+  if (o_.steady > 0) rate_ = steady_.add(r.time, r.shape.deformation, r.shape.ellipsoid);
 }
 
 void Simulation::progress(const Row& r, bool final) {
@@ -594,7 +560,7 @@ void Simulation::progress(const Row& r, bool final) {
                      std::to_string(r.vertices) + "  D " + fixed(r.shape.deformation, 4) +
                      "  angle " + fixed(r.shape.angle_deg, 1) + "  dV/V " +
                      scientific(r.volume_change);
-  if (o_.steady > 0 && std::isfinite(rate_)) line += "  |dD/dt| " + scientific(rate_);
+  if (o_.steady > 0 && std::isfinite(rate_)) line += "  rate " + scientific(rate_);
   line += "  " + fixed(r.seconds, 0) + " s   ";
   std::fputs(line.c_str(), stderr);
   if (final) std::fputs("\n", stderr);
@@ -630,6 +596,8 @@ Json Simulation::summary(const Row& r) const {
     j["steady_tolerance"] = o_.steady;
     j["steady_window"] = o_.steady_window;
     j["rate"] = std::isfinite(rate_) ? Json(rate_) : Json(nullptr);
+    const double dd = steady_.deformation_rate();
+    j["deformation_rate"] = std::isfinite(dd) ? Json(dd) : Json(nullptr);
   }
   const bool bounded_by_steps = sub_.count("--t-end") == 0 && o_.steady <= 0;
   j["converged"] = stop_reason_ == "steady" || stop_reason_ == "t_end" ||
@@ -850,8 +818,9 @@ void Simulation::run() {
                 row.volume_change_polyhedron);
     std::printf("curvature    max %.4g\n", row.shape.max_curvature);
     if (o_.steady > 0)
-      std::printf("steady       |dD/dt| = %.3g over the last %.4g time units (tolerance %.3g)\n",
-                  rate_, o_.steady_window, o_.steady);
+      std::printf(
+          "steady       rate %.3g (|dD/dt| %.3g) over the last %.4g time units (tolerance %.3g)\n",
+          rate_, steady_.deformation_rate(), o_.steady_window, o_.steady);
     std::printf("wall time    %.1f s\n", row.seconds);
     std::printf(
         "wrote %s/: drop.pvd, %d frames (.vtp, .drc), final.ply, final.drc, "
@@ -859,11 +828,10 @@ void Simulation::run() {
         o_.output.c_str(), frames_);
   }
   if (stop_reason_ == "t_max" || (stop_reason_ == "max_steps" && (has_t_end || o_.steady > 0))) {
-    std::string goal =
-        o_.steady > 0
-            ? "no steady state (|dD/dt| = " + (std::isfinite(rate_) ? number(rate_) : "n/a") +
-                  " > " + number(o_.steady) + ")"
-            : "t_end = " + number(o_.t_end) + " not reached";
+    std::string goal = o_.steady > 0 ? "no steady state (rate " +
+                                           (std::isfinite(rate_) ? number(rate_) : "n/a") + " > " +
+                                           number(o_.steady) + ")"
+                                     : "t_end = " + number(o_.t_end) + " not reached";
     throw CommandError(goal + " by t = " + number(row.time) + " after " + std::to_string(row.step) +
                            " steps (" + (stop_reason_ == "t_max" ? "--t-max" : "--max-steps") + ")",
                        kExitNotReached);
@@ -879,8 +847,9 @@ void register_simulate(CLI::App& app) {
       "simulate", "Drops in shear, strain or planar flow by boundary integrals (asm_step)");
   sub->footer(
       "Time-steps eq. (17)-(18) of the paper (Heun, dt = dt-factor * l_min) and restructures\n"
-      "the mesh after every step. Stops at --t-end, at a steady state (--steady: |dD/dt| <\n"
-      "TOL over the last --steady-window time units) or at --max-steps / --t-max. Units:\n"
+      "the mesh after every step. Stops at --t-end, at a steady state (--steady: D and the\n"
+      "drop's equivalent ellipsoid change by less than TOL per unit time over the last\n"
+      "--steady-window time units) or at --max-steps / --t-max. Units:\n"
       "lengths in drop radii, time in mu a / sigma. Writes into --output: drop.pvd with\n"
       "drop_NNNNNN.vtp and .drc frames, final.ply, final.drc, timeseries.csv, summary.json,\n"
       "deformation.png and shape.png (via /usr/bin/python3 and tools/plot_*.py).\n"
@@ -898,11 +867,13 @@ void register_simulate(CLI::App& app) {
   sub->add_option("--lambda", o.lambda, "Viscosity ratio (drop / outer fluid)")->type_name("Y");
   sub->add_option("--alpha", o.alpha, "Mesh resolution alpha of eq. (3)")->type_name("A");
   sub->add_option("--t-end", o.t_end, "Run to this time")->type_name("T");
-  sub->add_option("--steady", o.steady, "Run until |dD/dt| < TOL (see --steady-window)")
+  sub->add_option("--steady", o.steady,
+                  "Run until D and the equivalent ellipsoid (semi-axis tensor over its mean "
+                  "semi-axis) change by less than TOL per unit time (see --steady-window)")
       ->type_name("TOL");
   sub->add_option("--steady-window", o.steady_window,
-                  "--steady: time window W; the least-squares slopes of D(t) over [t-W, t] "
-                  "and over both halves must be below TOL")
+                  "--steady: time window W; the least-squares slopes of D(t) and of the six "
+                  "ellipsoid components over [t-W, t] and over both halves must be below TOL")
       ->type_name("W");
   sub->add_option("--t-max", o.t_max, "--steady: give up at this time (exit status 3)")
       ->type_name("T");
