@@ -122,6 +122,7 @@ target_link_libraries(asmesh_internal PUBLIC asmesh_objects draco::draco_static)
 
 # --------------------------------------------------------------------- CLI ---
 add_subdirectory(tools/asmesh)
+add_subdirectory(tools/diag)
 
 # ----------------------------------------------------------------- install ---
 include(CMakePackageConfigHelpers)
