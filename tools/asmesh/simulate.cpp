@@ -333,6 +333,7 @@ bool is_file(const std::string& path) {
 /// stderr too when quiet); returns its exit status (-1 if it could not run).
 int run_program(const std::vector<std::string>& args, bool quiet) {
   std::vector<char*> argv;
+  argv.reserve(args.size() + 1);
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
   std::fflush(stdout);
