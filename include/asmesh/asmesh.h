@@ -276,7 +276,10 @@ ASM_API asm_status asm_mesh_get_vertices(double *out, size_t capacity,
 ASM_API asm_status asm_mesh_get_triangles(int32_t *out, size_t capacity,
                                           const asm_mesh *mesh);
 
-/** Copies the surface index of each vertex; capacity counts vertices. */
+/** Copies the surface index of each vertex; capacity counts vertices.
+ *  Surfaces (connected components) are numbered 0, 1, ... by their lowest
+ *  vertex index when a mesh is created, read or merged; asm_restructure
+ *  and asm_step keep every surface's number. */
 ASM_API asm_status asm_mesh_get_surface_ids(int32_t *out, size_t capacity,
                                             const asm_mesh *mesh);
 

@@ -35,12 +35,17 @@ std::vector<index_t> reorder_spatially(SurfaceMesh& mesh) {
       hi = hi.cwiseMax(mesh.position(v));
     }
   const double ext = std::max((hi - lo).maxCoeff(), 1e-300);
-  std::vector<std::pair<std::uint64_t, index_t>> key(live.size());
+  // Surface by surface (then along the curve): SurfaceMesh numbers its
+  // surfaces by their lowest vertex index, so keeping each surface's nodes
+  // in one block, in the order of the surface ids, keeps every surface's id.
+  const std::vector<index_t>& surface = mesh.surface_ids();
+  std::vector<std::pair<std::pair<index_t, std::uint64_t>, index_t>> key(live.size());
   for (std::size_t i = 0; i < live.size(); ++i) {
     const Vec3 q = (mesh.position(live[i]) - lo) / ext * 2097151.0;
-    key[i] = {spread(static_cast<std::uint64_t>(q.x())) |
-                  spread(static_cast<std::uint64_t>(q.y())) << 1 |
-                  spread(static_cast<std::uint64_t>(q.z())) << 2,
+    key[i] = {{surface[static_cast<std::size_t>(live[i])],
+               spread(static_cast<std::uint64_t>(q.x())) |
+                   spread(static_cast<std::uint64_t>(q.y())) << 1 |
+                   spread(static_cast<std::uint64_t>(q.z())) << 2},
               live[i]};
   }
   std::sort(key.begin(), key.end());

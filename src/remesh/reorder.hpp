@@ -4,7 +4,8 @@
 // in memory and every relaxation step, projection and count misses the
 // caches on large meshes. Renumbering the vertices along a Morton (Z-order)
 // curve of their positions, and the faces by their corners, restores
-// locality. Deterministic (no threads).
+// locality. Each surface keeps its id (its nodes stay one block, in the
+// order of the ids). Deterministic (no threads).
 #pragma once
 
 #include <vector>
