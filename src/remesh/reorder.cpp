@@ -50,7 +50,12 @@ std::vector<index_t> reorder_spatially(SurfaceMesh& mesh) {
   }
   std::sort(key.begin(), key.end());
   std::vector<index_t> map(static_cast<std::size_t>(slots), kInvalid);
-  for (std::size_t i = 0; i < key.size(); ++i) map[key[i].second] = static_cast<index_t>(i);
+  bool identity = mesh.is_compact();
+  for (std::size_t i = 0; i < key.size(); ++i) {
+    map[key[i].second] = static_cast<index_t>(i);
+    identity = identity && key[i].second == static_cast<index_t>(i);
+  }
+  if (identity) return map;  // already in order: nothing to rebuild
 
   MeshData d;
   d.xyz.resize(3 * key.size());

@@ -16,8 +16,9 @@ namespace asmesh {
 
 /// Renumbers `mesh` (compacting it) in Morton order of the vertex positions;
 /// fields follow. Returns old slot -> new index (kInvalid for deleted
-/// slots), or an empty vector (mesh unchanged) if the mesh could not be
-/// rebuilt (a transiently degenerate triangle).
+/// slots; the identity, with the mesh untouched, if it is compact and
+/// already in that order), or an empty vector (mesh unchanged) if the mesh
+/// could not be rebuilt (a transiently degenerate triangle).
 std::vector<index_t> reorder_spatially(SurfaceMesh& mesh);
 
 }  // namespace asmesh

@@ -245,6 +245,20 @@ RestructureReport restructure(SurfaceMesh& mesh, const Params& params,
     for (index_t v = 0; v < work.vertex_slots(); ++v) kept[v] = static_cast<index_t>(f.values[v]);
     work.fields().pop_back();
   }
+  // A large input in an arbitrary order (an icosphere's subdivision order,
+  // another tool's file order) is renumbered along a Morton curve before the
+  // frozen surface is built from it: the relaxation and every projection
+  // walk it node by node, and on 1e5-1e6 nodes out-of-order neighbours cost
+  // more than the work (docs/remesher.md, "O(N): memory locality").
+  if (work.vertex_count() >= tuning.reorder_min_nodes) {
+    const std::vector<index_t> map = reorder_spatially(work);
+    if (!map.empty()) {
+      std::vector<index_t> kept_new(static_cast<std::size_t>(work.vertex_slots()));
+      for (std::size_t v = 0; v < map.size(); ++v)
+        if (map[v] != kInvalid) kept_new[static_cast<std::size_t>(map[v])] = kept[v];
+      kept.swap(kept_new);
+    }
+  }
   FrozenSurface frozen(work, tuning.geometry);
 
   // Length scale and rho0 on the frozen nodes, once per call (eq. 5-8, 14).

@@ -34,6 +34,18 @@ TEST(RemeshReorder, SurfacesKeepTheirIds) {
     EXPECT_EQ(m.surface_ids()[static_cast<std::size_t>(v)], m.position(v).x() > 0 ? 0 : 1) << v;
 }
 
+TEST(RemeshReorder, OrderedMeshIsLeftAsItIs) {
+  SurfaceMesh m = two_spheres(3);
+  ASSERT_FALSE(reorder_spatially(m).empty());
+  const MeshData before = m.to_data();
+  const std::vector<index_t> map = reorder_spatially(m);
+  ASSERT_EQ(map.size(), before.vertex_count());
+  for (std::size_t v = 0; v < map.size(); ++v) EXPECT_EQ(map[v], static_cast<index_t>(v));
+  const MeshData after = m.to_data();
+  EXPECT_EQ(after.xyz, before.xyz);
+  EXPECT_EQ(after.tri, before.tri);
+}
+
 // The restructuring renumbers after bulk refinement (here from 100 nodes on).
 TEST(RemeshReorder, RefinedDropsKeepTheirIds) {
   SurfaceMesh m = two_spheres(2);
