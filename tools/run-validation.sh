@@ -10,7 +10,10 @@
 # trendfine, strainfine, resolution, timestep, critical, criticallong (to
 # t = 500 or 300, no steady stop: 10-60 CPU minutes each), criticalchecks
 # (time step and axisymmetric strain near the critical Ca: 2-8 CPU minutes
-# each), fig3, fig3fine, all
+# each), criticalrefine (steady alpha 0.2 drops at Ca 0.43 / 0.45 for
+# tools/diag/asmesh_bem_reference, and their continuations at alpha 0.15 /
+# 0.1; cases starting from @CASE/final.drc need that case run first into the
+# same OUTDIR; the alpha 0.1 ones take 0.5-1 CPU hour each), fig3, fig3fine, all
 # (hours of CPU). Each run appends one line to OUTDIR/results.csv (N, steps,
 # t, D against small-deformation theory, angle, volume change, tip
 # curvature, wall and CPU seconds) and prints it.
@@ -74,6 +77,12 @@ critical_dt1_0.43 --flow shear --ca 0.43 --lambda 1 --alpha 0.2 --t-end 60 --dt-
 critical_dt0.25_0.43 --flow shear --ca 0.43 --lambda 1 --alpha 0.2 --t-end 60 --dt-factor 0.25
 critical_strain_0.12 --flow strain --ca 0.12 --lambda 1 --alpha 0.2 --t-end 80
 critical_strain_0.13 --flow strain --ca 0.13 --lambda 1 --alpha 0.2 --t-end 40
+reference_0.43 --flow shear --ca 0.43 --lambda 1 --alpha 0.2 --t-end 60
+reference_0.45 --flow shear --ca 0.45 --lambda 1 --alpha 0.2 --t-end 100
+refine_0.45_a0.15 --input @reference_0.45/final.drc --flow shear --ca 0.45 --lambda 1 --alpha 0.15 --t-end 120
+refine_0.45_a0.1 --input @reference_0.45/final.drc --flow shear --ca 0.45 --lambda 1 --alpha 0.1 --t-end 60
+refine_0.43_a0.1 --input @critical_dt0.25_0.43/final.drc --flow shear --ca 0.43 --lambda 1 --alpha 0.1 --t-end 12.55
+refine_0.44_a0.1 --input @refine_0.43_a0.1/final.drc --no-initial-restructure --flow shear --ca 0.44 --lambda 1 --alpha 0.1 --t-end 120
 EOF
 }
 
@@ -98,6 +107,8 @@ group() {
       critical_long_0.50 critical_long_0.46 ;;
     criticalchecks) echo critical_dt1_0.43 critical_dt0.25_0.43 critical_strain_0.12 \
       critical_strain_0.13 ;;
+    criticalrefine) echo reference_0.43 reference_0.45 refine_0.45_a0.15 refine_0.45_a0.1 \
+      critical_dt0.25_0.43 refine_0.43_a0.1 refine_0.44_a0.1 ;;
     all) echo "$(group small) $(group highlambdafine) $(group trendfine) $(group strainfine)" \
       "$(group resolution) $(group timestep) $(group critical) $(group fig3)" ;;
     *) echo "$1" ;;
@@ -109,7 +120,7 @@ while [ $# -gt 0 ]; do
   case "$1" in
     -o) outdir=$2; shift 2 ;;
     --list) cases; exit 0 ;;
-    -h|--help) sed -n '2,18p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,21p' "$0"; exit 0 ;;
     *) for n in $(group "$1"); do names+=("$n"); done; shift ;;
   esac
 done
@@ -122,6 +133,8 @@ results="$outdir/results.csv"
 for name in "${names[@]}"; do
   args=$(cases | awk -v n="$name" '$1 == n { $1 = ""; print }')
   [ -n "$args" ] || { echo "run-validation.sh: unknown case '$name' (--list)" >&2; exit 2; }
+  # @CASE/ names a file of an earlier case's output (run that case first)
+  args=${args//@/$outdir/}
   dir="$outdir/$name"
   rm -rf "$dir"
   echo "== $name: asmesh simulate$args --output $dir"
