@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iomanip>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -191,6 +192,35 @@ long faces_against_fits(const FrozenSurface& frozen) {
         ++n;
         break;
       }
+  }
+  return n;
+}
+
+// Nodes of the (repaired) input whose fitted curvature times their mean
+// edge length exceeds 1: edges longer than the radius of curvature, where
+// no local fit can represent the surface. Returns the count; `worst` and
+// `worst_node` get the largest value and its node.
+long nodes_beyond_resolution(const FrozenSurface& frozen, double& worst, index_t& worst_node) {
+  const SurfaceMesh& m = frozen.mesh();
+  const VertexGeometry& g = frozen.geometry();
+  long n = 0;
+  worst = 0;
+  worst_node = kInvalid;
+  for (index_t v = 0; v < m.vertex_slots(); ++v) {
+    if (m.vertex_deleted(v)) continue;
+    double sum = 0;
+    int k = 0;
+    m.for_each_outgoing(v, [&](index_t h) {
+      sum += (m.position(m.to(h)) - m.position(v)).norm();
+      ++k;
+    });
+    if (k == 0) continue;
+    const double kh = std::max(std::fabs(g.kmin[v]), std::fabs(g.kmax[v])) * sum / k;
+    if (kh > 1) ++n;
+    if (kh > worst) {
+      worst = kh;
+      worst_node = v;
+    }
   }
   return n;
 }
@@ -511,11 +541,25 @@ RestructureReport restructure(SurfaceMesh& mesh, const Params& params,
     const std::string problem = output_problem(work, frozen, state);
     if (!problem.empty()) {
       const long against = faces_against_fits(frozen);
+      double worst_kh = 0;
+      index_t worst_node = kInvalid;
+      const long coarse = nodes_beyond_resolution(frozen, worst_kh, worst_node);
       std::string why;
       if (against > 0)
         why = "the input does not resolve its own surface (" + std::to_string(against) +
               " of its triangles face against the local surface fits at their corners): refine "
               "it; ";
+      else if (coarse > 0) {
+        std::ostringstream os;
+        os << std::setprecision(3) << "the input does not resolve its own surface (" << coarse
+           << " of its nodes have edges longer than their fitted radius of curvature, up to "
+           << worst_kh << " times at input node "
+           << (worst_node >= 0 && static_cast<std::size_t>(worst_node) < kept.size()
+                   ? kept[static_cast<std::size_t>(worst_node)]
+                   : worst_node)
+           << "): refine it; ";
+        why = os.str();
+      }
       fail(ASM_E_INVALID_MESH, "restructuring this mesh failed: ", problem, " after ", rep.passes,
            " passes (max |xdot| = ", rep.max_speed, "); ", why, "the mesh is unchanged");
     }

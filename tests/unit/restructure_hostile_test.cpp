@@ -251,6 +251,31 @@ TEST_P(RestructureHostile, OtherGapCoefficients) {
   }
 }
 
+// An input too coarse for its own curvature (the 1:1:4 ellipsoid from the
+// 42-node sphere: edges up to 4x its fitted radii of curvature) folds and
+// is refused; the message says why and names an input node, and the mesh
+// is unchanged.
+TEST(RestructureHostile, TooCoarseInputIsRefusedWithTheReason) {
+  asm_mesh* m = nullptr;
+  ASSERT_EQ(asm_mesh_create_ellipsoid(&m, 1, 1.0, 1.0, 4.0, nullptr), ASM_OK);
+  const Arrays before = arrays_of(m);
+  asm_params* p = nullptr;
+  ASSERT_EQ(asm_params_create(&p), ASM_OK);
+  EXPECT_EQ(asm_params_set_double(p, ASM_PARAM_ALPHA, 0.2), ASM_OK);
+  EXPECT_EQ(asm_params_set_int(p, ASM_PARAM_MAX_PASSES, 10), ASM_OK);
+  EXPECT_EQ(asm_params_set_int(p, ASM_PARAM_MAX_THREADS, 1), ASM_OK);
+  EXPECT_EQ(asm_restructure(m, p, nullptr), ASM_E_INVALID_MESH);
+  const std::string msg = asm_last_error();
+  EXPECT_NE(msg.find("does not resolve its own surface"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("longer than their fitted radius of curvature"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("at input node "), std::string::npos) << msg;
+  const Arrays after = arrays_of(m);
+  EXPECT_TRUE(same_bits(before.xyz, after.xyz));
+  EXPECT_EQ(before.tri, after.tri);
+  asm_params_destroy(p);
+  asm_mesh_destroy(m);
+}
+
 // The final check refuses only what breaks the contract: coarse but sound
 // inputs (the icosahedron, a level-1 sphere, a mildly bumpy star, two
 // spheres) still restructure at the harness's parameter ranges.
