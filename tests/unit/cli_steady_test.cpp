@@ -80,6 +80,25 @@ TEST(CliSteady, SphereWithArbitraryAxesIsSteady) {
   EXPECT_LT(rate, 1e-6);
 }
 
+// The history is trimmed to about twice the window: a long run gives the
+// same rates as the full history would.
+TEST(CliSteady, LongRunKeepsTheRatesOfTheFullHistory) {
+  SteadyMonitor m(1.0);
+  std::vector<double> t, d;
+  double rate = 0;
+  for (int i = 0; i <= 20000; ++i) {
+    const double ti = 0.01 * i;
+    const double di = 0.5 + 1e-3 * std::sin(0.3 * ti);
+    t.push_back(ti);
+    d.push_back(di);
+    rate = m.add(ti, di, ellipsoid(1.2, 0.8, 0.9, 0.3));
+    if (i % 997 == 0 && ti > 1.0) {
+      EXPECT_DOUBLE_EQ(rate, window_rate(t, d, 1.0)) << ti;
+    }
+  }
+  EXPECT_DOUBLE_EQ(rate, window_rate(t, d, 1.0));
+}
+
 TEST(CliSteady, StretchingDropIsNotSteady) {
   SteadyMonitor m(2.0);
   double rate = 0;

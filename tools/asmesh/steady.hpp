@@ -82,6 +82,7 @@ class SteadyMonitor {
     t_.push_back(t);
     series_[0].push_back(deformation);
     for (size_t c = 0; c < 6; ++c) series_[c + 1].push_back(ellipsoid[c]);
+    trim();
     double rate = 0;
     for (const auto& s : series_) rate = std::max(rate, window_rate(t_, s, window_));
     deformation_rate_ = window_rate(t_, series_[0], window_);
@@ -91,6 +92,19 @@ class SteadyMonitor {
   double deformation_rate() const { return deformation_rate_; }
 
  private:
+  // Drops the samples older than twice the window (keeping one before it,
+  // so that the run still counts as at least W long) once they are the
+  // larger part: the history stays O(window / dt), not O(steps).
+  void trim() {
+    const double keep_from = t_.back() - 2.0 * window_;
+    const auto old =
+        static_cast<size_t>(std::lower_bound(t_.begin(), t_.end(), keep_from) - t_.begin());
+    if (old < 2 || 2 * old < t_.size()) return;
+    const auto n = static_cast<std::ptrdiff_t>(old - 1);
+    t_.erase(t_.begin(), t_.begin() + n);
+    for (auto& s : series_) s.erase(s.begin(), s.begin() + n);
+  }
+
   double window_;
   std::vector<double> t_;
   std::array<std::vector<double>, 7> series_;
