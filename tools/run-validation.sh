@@ -81,6 +81,7 @@ reference_0.43 --flow shear --ca 0.43 --lambda 1 --alpha 0.2 --t-end 60
 reference_0.45 --flow shear --ca 0.45 --lambda 1 --alpha 0.2 --t-end 100
 refine_0.45_a0.15 --input @reference_0.45/final.drc --flow shear --ca 0.45 --lambda 1 --alpha 0.15 --t-end 120
 refine_0.45_a0.1 --input @reference_0.45/final.drc --flow shear --ca 0.45 --lambda 1 --alpha 0.1 --t-end 60
+refine_0.44_a0.15 --input @reference_0.45/final.drc --flow shear --ca 0.44 --lambda 1 --alpha 0.15 --t-end 100
 refine_0.43_a0.1 --input @critical_dt0.25_0.43/final.drc --flow shear --ca 0.43 --lambda 1 --alpha 0.1 --t-end 12.55
 refine_0.44_a0.1 --input @refine_0.43_a0.1/final.drc --no-initial-restructure --flow shear --ca 0.44 --lambda 1 --alpha 0.1 --t-end 120
 EOF
@@ -107,7 +108,7 @@ group() {
       critical_long_0.50 critical_long_0.46 ;;
     criticalchecks) echo critical_dt1_0.43 critical_dt0.25_0.43 critical_strain_0.12 \
       critical_strain_0.13 ;;
-    criticalrefine) echo reference_0.43 reference_0.45 refine_0.45_a0.15 refine_0.45_a0.1 \
+    criticalrefine) echo reference_0.43 reference_0.45 refine_0.45_a0.15 refine_0.44_a0.15 refine_0.45_a0.1 \
       critical_dt0.25_0.43 refine_0.43_a0.1 refine_0.44_a0.1 ;;
     all) echo "$(group small) $(group highlambdafine) $(group trendfine) $(group strainfine)" \
       "$(group resolution) $(group timestep) $(group critical) $(group fig3)" ;;
