@@ -20,3 +20,11 @@ list(TRANSFORM ASMESH_CLI_CASES PREPEND cli. OUTPUT_VARIABLE _tests)
 set_tests_properties(${_tests} PROPERTIES
   ENVIRONMENT "ASMESH_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp" TIMEOUT 120)
 set_tests_properties(cli.plot_mesh cli.simulate_plots PROPERTIES SKIP_RETURN_CODE 77)
+# diag.*: tools/diag/asmesh_bem_reference, the independent quadrature of
+# docs/validation.md section 5 (BINARY the tool, CLI asmesh for its inputs).
+foreach(case diag_bem_reference diag_bem_reference_usage)
+  add_test(NAME diag.${case} COMMAND bash ${_driver} ${case}
+           $<TARGET_FILE:asmesh_bem_reference> $<TARGET_FILE:asmesh_cli>)
+  set_tests_properties(diag.${case} PROPERTIES
+    ENVIRONMENT "ASMESH_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp" TIMEOUT 300)
+endforeach()

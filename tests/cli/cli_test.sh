@@ -811,5 +811,47 @@ case_info_alpha() {
   expect_error 2 'alpha.*bounds' "$bin" info s3.ply --alpha 0
 }
 
+# tools/diag/asmesh_bem_reference (BINARY; CLI the asmesh tool): on an exact
+# 2 : 0.75 : 0.667 ellipsoid at rest the library's n.u agrees with the
+# independent quadrature at alpha 0.1 within 5e-3, 5 % of the velocity
+# scale (1.2e-3 here, against only 642 reference nodes; 1.7e-4 against
+# 40962 in docs/validation.md section 5); the input file is left as it was.
+case_diag_bem_reference() {
+  expect_ok "$cli" shape --kind ellipsoid --axes 2,0.75,0.667 -k 3 e.off
+  cp e.off e0.off
+  expect_ok "$bin" e.off 0 8 3
+  cmp -s e.off e0.off || fail "the input file changed"
+  awk '/library at alpha 0.1/ { sub(",", "", $11); ok = ($11 + 0 > 0 && $11 + 0 < 5e-3) }
+       END { exit !ok }' out.txt ||
+    fail "library against reference at alpha 0.1 not within 5e-3: $(cat out.txt)"
+  grep -q "fit distance rms .*e-1[0-9]" out.txt || fail "the ellipsoid is not fitted exactly: $(cat out.txt)"
+}
+
+case_diag_bem_reference_usage() {
+  expect_ok "$cli" sphere s1.off --subdivisions 1
+  expect_ok "$cli" sphere s3.off --subdivisions 3
+  cp s3.off s3_0.off
+  expect_error 2 'usage' "$bin" s3.off
+  expect_error 2 'CA must be a finite number' "$bin" s3.off -1
+  expect_error 2 'CA must be a finite number' "$bin" s3.off nan
+  expect_error 2 'CA must be a finite number' "$bin" s3.off 0.3x
+  expect_error 2 'DEGREE must be an integer' "$bin" s3.off 0.3 8.5
+  expect_error 2 'DEGREE must be an integer' "$bin" s3.off 0.3 41
+  expect_error 2 'LEVEL must be an integer' "$bin" s3.off 0.3 8 1
+  expect_error 2 'LEVEL must be an integer' "$bin" s3.off 0.3 8 9
+  expect_error 1 'missing\.off' "$bin" missing.off 0.3
+  expect_error 1 'at least \(DEGREE \+ 1\)\^2 = 81 nodes' "$bin" s1.off 0.3 8
+  # two drops in one file (the reference takes one)
+  expect_ok "$cli" sphere a.off --subdivisions 3
+  expect_ok "$cli" sphere b.off --subdivisions 3 --center 3,0,0
+  awk 'FNR == 2 { split($0, c, " ") } FNR == 2 && NR == 2 { na = c[1]; fa = c[2] }
+       FNR == 2 && NR > 2 { print "OFF"; print na + c[1], fa + c[2], 0 }' a.off b.off >two.off
+  awk 'FNR > 2 && NF == 3 { print }' a.off b.off >>two.off
+  awk 'FNR > 2 && NF == 4 { if (NR == FNR) print; else print 3, $2 + 642, $3 + 642, $4 + 642 }' \
+    a.off b.off >>two.off
+  expect_error 1 '2 surfaces' "$bin" two.off 0.3 8
+  cmp -s s3.off s3_0.off || fail "an input file changed"
+}
+
 declare -F "case_$case_name" >/dev/null || fail "unknown case '$case_name'"
 "case_$case_name"

@@ -37,7 +37,15 @@ constexpr double kPi = 3.14159265358979323846;
 struct Surface {
   std::vector<Vec3> x, n;
   std::vector<double> kappa, w;
+  std::vector<int32_t> tri;  // the icosahedral sphere's triangles
 };
+
+// A whole argument as a number (strtod, nothing left over).
+bool parse_number(const char* text, double& out) {
+  char* end = nullptr;
+  out = std::strtod(text, &end);
+  return end != text && *end == '\0';
+}
 
 bool check(asm_status s, const char* what) {
   if (s == ASM_OK) return true;
@@ -68,6 +76,7 @@ bool sample(const SmoothDrop& drop, int level, Surface& s) {
   const bool ok = mesh_arrays(sphere, xyz, tri);
   asm_mesh_destroy(sphere);
   if (!ok) return false;
+  s.tri.assign(tri.begin(), tri.end());
   const std::size_t n = xyz.size() / 3;
   s.x.resize(n);
   s.n.resize(n);
@@ -161,30 +170,23 @@ double weighted_rms(const std::vector<double>& v, const std::vector<double>& w) 
   return std::sqrt(s / sw);
 }
 
-// The library's n.u on a remeshed copy of the smooth surface against the
-// reference quadrature `ref` at the same nodes.
-bool compare_library(const SmoothDrop& drop, const Surface& ref, double ca, double alpha) {
+// The library's n.u on a remeshed copy of the smooth surface (from its
+// sampling `start`) against the reference quadrature `ref` at the same nodes.
+bool compare_library(const SmoothDrop& drop, const Surface& start, const Surface& ref, double ca,
+                     double alpha) {
   asm_mesh* m = nullptr;
   asm_params* p = nullptr;
   asm_velocity* v = nullptr;
-  Surface s;
-  bool ok = sample(drop, 4, s) && check(asm_params_create(&p), "params");
-  std::vector<double> xyz;
+  std::vector<double> xyz(3 * start.x.size());
+  for (std::size_t i = 0; i < start.x.size(); ++i)
+    for (int q = 0; q < 3; ++q) xyz[3 * i + static_cast<std::size_t>(q)] = start.x[i][q];
   std::vector<int> tri;
-  if (ok) {
-    asm_mesh* sphere = nullptr;
-    ok = check(asm_mesh_create_sphere(&sphere, 4, 1.0, nullptr), "sphere") &&
-         mesh_arrays(sphere, xyz, tri);
-    asm_mesh_destroy(sphere);
-  }
-  if (ok) {
-    for (std::size_t i = 0; i < s.x.size(); ++i)
-      for (int q = 0; q < 3; ++q) xyz[3 * i + static_cast<std::size_t>(q)] = s.x[i][q];
-    const std::vector<int32_t> t(tri.begin(), tri.end());
-    ok = check(asm_mesh_create(&m, xyz.data(), s.x.size(), t.data(), t.size() / 3), "create") &&
-         check(asm_params_set_double(p, ASM_PARAM_ALPHA, alpha), "alpha") &&
-         check(asm_restructure(m, p, nullptr), "restructure") && mesh_arrays(m, xyz, tri);
-  }
+  bool ok =
+      check(asm_params_create(&p), "params") &&
+      check(asm_mesh_create(&m, xyz.data(), start.x.size(), start.tri.data(), start.tri.size() / 3),
+            "create") &&
+      check(asm_params_set_double(p, ASM_PARAM_ALPHA, alpha), "alpha") &&
+      check(asm_restructure(m, p, nullptr), "restructure") && mesh_arrays(m, xyz, tri);
   if (!ok) {
     asm_params_destroy(p);
     asm_mesh_destroy(m);
@@ -232,30 +234,47 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: %s MESH CA [DEGREE [LEVEL...]]\n", argv[0]);
     return 2;
   }
-  const double ca = std::atof(argv[2]);
-  const int degree = argc > 3 ? std::atoi(argv[3]) : 16;
-  std::vector<int> levels;
-  for (int a = 4; a < argc; ++a) levels.push_back(std::atoi(argv[a]));
-  if (levels.empty()) levels = {5, 6};
-  if (degree < 2 || degree > 40) {
-    std::fprintf(stderr, "DEGREE must be in 2..40\n");
+  double ca = 0;
+  if (!parse_number(argv[2], ca) || !(ca >= 0) || !std::isfinite(ca)) {
+    std::fprintf(stderr, "CA must be a finite number >= 0, not '%s'\n", argv[2]);
     return 2;
   }
-  for (int level : levels)
-    if (level < 2 || level > 7) {
-      std::fprintf(stderr, "LEVEL must be in 2..7\n");
+  double degree = 16;
+  if (argc > 3 && (!parse_number(argv[3], degree) || degree != std::floor(degree) || degree < 2 ||
+                   degree > 40)) {
+    std::fprintf(stderr, "DEGREE must be an integer in 2..40, not '%s'\n", argv[3]);
+    return 2;
+  }
+  std::vector<int> levels;
+  for (int a = 4; a < argc; ++a) {
+    double level = 0;
+    if (!parse_number(argv[a], level) || level != std::floor(level) || level < 2 || level > 7) {
+      std::fprintf(stderr, "LEVEL must be an integer in 2..7, not '%s'\n", argv[a]);
       return 2;
     }
+    levels.push_back(static_cast<int>(level));
+  }
+  if (levels.empty()) levels = {5, 6};
   asm_mesh* input = nullptr;
   std::vector<double> xyz;
   std::vector<int> tri;
   if (!check(asm_mesh_read(&input, argv[1], ASM_FORMAT_AUTO, nullptr), argv[1])) return 1;
-  const bool ok = mesh_arrays(input, xyz, tri);
+  std::size_t surfaces = 0;
+  const bool ok = mesh_arrays(input, xyz, tri) &&
+                  check(asm_mesh_surface_count(&surfaces, input), "surface count");
   asm_mesh_destroy(input);
   if (!ok) return 1;
-  const SmoothDrop drop(xyz, tri, degree);
+  const auto nb = static_cast<std::size_t>((degree + 1) * (degree + 1));
+  if (surfaces != 1 || xyz.size() / 3 < nb) {
+    std::fprintf(stderr,
+                 "%s: %zu surfaces and %zu nodes; the reference takes one drop with at least "
+                 "(DEGREE + 1)^2 = %zu nodes\n",
+                 argv[1], surfaces, xyz.size() / 3, nb);
+    return 1;
+  }
+  const SmoothDrop drop(xyz, tri, static_cast<int>(degree));
   std::printf("%s: %zu nodes, degree %d: fit distance rms %.2e, max %.2e\n", argv[1],
-              xyz.size() / 3, degree, drop.fit_rms(), drop.fit_max());
+              xyz.size() / 3, static_cast<int>(degree), drop.fit_rms(), drop.fit_max());
   Surface finest;
   for (int level : levels) {
     Surface s;
@@ -275,7 +294,9 @@ int main(int argc, char** argv) {
     print_slabs(drop, s.x, un, s.w);
     finest = std::move(s);
   }
+  Surface start;  // the library's meshes start from the level-4 sampling
+  if (!sample(drop, 4, start)) return 1;
   for (double alpha : {0.2, 0.1})
-    if (!compare_library(drop, finest, ca, alpha)) return 1;
+    if (!compare_library(drop, start, finest, ca, alpha)) return 1;
   return 0;
 }
