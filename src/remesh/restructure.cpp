@@ -543,20 +543,17 @@ RestructureReport restructure(SurfaceMesh& mesh, const Params& params,
       const long against = faces_against_fits(frozen);
       double worst_kh = 0;
       index_t worst_node = kInvalid;
-      const long coarse = nodes_beyond_resolution(frozen, worst_kh, worst_node);
       std::string why;
       if (against > 0)
         why = "the input does not resolve its own surface (" + std::to_string(against) +
               " of its triangles face against the local surface fits at their corners): refine "
               "it; ";
-      else if (coarse > 0) {
+      else if (const long coarse = nodes_beyond_resolution(frozen, worst_kh, worst_node);
+               coarse > 0) {
         std::ostringstream os;
         os << std::setprecision(3) << "the input does not resolve its own surface (" << coarse
            << " of its nodes have edges longer than their fitted radius of curvature, up to "
-           << worst_kh << " times at input node "
-           << (worst_node >= 0 && static_cast<std::size_t>(worst_node) < kept.size()
-                   ? kept[static_cast<std::size_t>(worst_node)]
-                   : worst_node)
+           << worst_kh << " times at input node " << kept[static_cast<std::size_t>(worst_node)]
            << "): refine it; ";
         why = os.str();
       }

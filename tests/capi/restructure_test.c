@@ -214,8 +214,8 @@ static void test_again_changes_little_on_ellipsoids(void** state) {
     assert_int_equal(r2.converged, 1);
     if ((double)(r2.nodes_added + r2.nodes_removed) > 0.01 * (double)r2.nodes_out)
       fail_msg("1:1:%g from level %d at alpha %g: %lld -> %lld nodes, then +%lld -%lld", cases[k].c,
-               (int)cases[k].level, cases[k].alpha, (long long)r1.nodes_in,
-               (long long)r1.nodes_out, (long long)r2.nodes_added, (long long)r2.nodes_removed);
+               (int)cases[k].level, cases[k].alpha, (long long)r1.nodes_in, (long long)r1.nodes_out,
+               (long long)r2.nodes_added, (long long)r2.nodes_removed);
     asm_params_destroy(p);
     asm_mesh_destroy(m);
   }
@@ -541,17 +541,22 @@ static void test_bad_params(void** state) {
   asm_mesh_destroy(m);
 }
 
-static void test_node_cap(void** state) {
-  asm_mesh* m = tu_sphere(2, 1.0, NULL);
-  asm_params* p = params_alpha(0.01); /* ~1.4e5 nodes */
+/* asm_restructure of m under the node cap max_vertices fails with
+ * ASM_E_LIMIT and leaves m as it was; frees m and p. */
+static void expect_node_cap_keeps_the_mesh(asm_mesh* m, asm_params* p, int64_t max_vertices) {
   snapshot s = take(m);
-  (void)state;
-  TU_OK(asm_params_set_int(p, ASM_PARAM_MAX_VERTICES, 10000));
+  TU_OK(asm_params_set_int(p, ASM_PARAM_MAX_VERTICES, max_vertices));
   TU_EXPECT_ERROR(asm_restructure(m, p, NULL), ASM_E_LIMIT, "max_vertices");
   expect_same(&s, m);
   drop(&s);
   asm_params_destroy(p);
   asm_mesh_destroy(m);
+}
+
+static void test_node_cap(void** state) {
+  (void)state;
+  expect_node_cap_keeps_the_mesh(tu_sphere(2, 1.0, NULL), params_alpha(0.01) /* ~1.4e5 nodes */,
+                                 10000);
 }
 
 /* A later round that fails puts back the mesh the host gave: the 1:1:4
@@ -560,17 +565,9 @@ static void test_node_cap(void** state) {
  * the first round's output (the second round's check fails). */
 static void test_failed_round_keeps_the_mesh(void** state) {
   asm_mesh* m = NULL;
-  asm_params* p = params_alpha(0.3);
-  snapshot s;
   (void)state;
   TU_OK(asm_mesh_create_ellipsoid(&m, 4, 1.0, 1.0, 4.0, NULL));
-  s = take(m);
-  TU_OK(asm_params_set_int(p, ASM_PARAM_MAX_VERTICES, 495));
-  TU_EXPECT_ERROR(asm_restructure(m, p, NULL), ASM_E_LIMIT, "max_vertices");
-  expect_same(&s, m);
-  drop(&s);
-  asm_params_destroy(p);
-  asm_mesh_destroy(m);
+  expect_node_cap_keeps_the_mesh(m, params_alpha(0.3), 495);
 }
 
 static void test_not_converged(void** state) {

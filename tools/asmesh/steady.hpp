@@ -83,9 +83,10 @@ class SteadyMonitor {
     series_[0].push_back(deformation);
     for (size_t c = 0; c < 6; ++c) series_[c + 1].push_back(ellipsoid[c]);
     trim();
-    double rate = 0;
-    for (const auto& s : series_) rate = std::max(rate, window_rate(t_, s, window_));
     deformation_rate_ = window_rate(t_, series_[0], window_);
+    double rate = deformation_rate_;
+    for (size_t c = 1; c < series_.size(); ++c)
+      rate = std::max(rate, window_rate(t_, series_[c], window_));
     return rate;
   }
   /// The part of the last rate that comes from D alone.
