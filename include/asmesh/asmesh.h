@@ -141,7 +141,8 @@ typedef struct asm_params asm_params;
 #define ASM_PARAM_BEM_TOLERANCE 13   /**< double, relative residual of the drop solver */
 #define ASM_PARAM_BEM_MAX_ITERATIONS 14 /**< int, cap on the drop solver's iterations */
 #define ASM_PARAM_NORMAL_VELOCITY 15 /**< int, 1 = move nodes with n (n . u) only; 0 = with u */
-#define ASM_PARAM_COUNT_ 16          /**< one past the last key (internal) */
+#define ASM_PARAM_FEATURES 16        /**< int, 1 = keep sharp edges, corners and cone points; 0 */
+#define ASM_PARAM_COUNT_ 17          /**< one past the last key (internal) */
 
 #define ASM_PARAM_TYPE_DOUBLE 1
 #define ASM_PARAM_TYPE_INT 2

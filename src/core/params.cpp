@@ -49,6 +49,11 @@ constexpr ParamSpec kSpecs[] = {
     // and half the flips (tank-treading no longer drags the nodes around).
     {ASM_PARAM_NORMAL_VELOCITY, "normal_velocity", ASM_PARAM_TYPE_INT, 1, 0, 1,
      "1 = asm_step moves nodes with the normal velocity component only; 0 = full velocity"},
+    // Off by default: a drop's surface is smooth, and a tip that outruns the
+    // mesh must be refined, not kept (docs/remesher.md, "Sharp features").
+    {ASM_PARAM_FEATURES, "features", ASM_PARAM_TYPE_INT, 0, 0, 1,
+     "1 = asm_restructure keeps the nodes its fits do not resolve (sharp edges, corners, cone "
+     "points of CAD or scanned input) in place; 0 = such input is refined or refused"},
 };
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "core/error.hpp"
 
@@ -51,6 +52,14 @@ FrozenSurface::FrozenSurface(const SurfaceMesh& mesh, const GeometryOptions& opt
     kappa_[v] = std::max(std::abs(geo_.kmin[v]), std::abs(geo_.kmax[v]));
   }
   rho0_.assign(n, 0.0);
+}
+
+void FrozenSurface::set_polyhedral(std::vector<std::uint8_t> flat,
+                                   const std::vector<double>& mean_edge) {
+  flat_ = std::move(flat);
+  flat_.resize(static_cast<std::size_t>(size()), 0);
+  for (index_t v = 0; v < size(); ++v)
+    if (flat_[v] && mean_edge[v] > 0) kappa_[v] = std::min(kappa_[v], 1.0 / mean_edge[v]);
 }
 
 void FrozenSurface::best_face_around(index_t v, const Vec3& p, SurfaceLocation& best,
@@ -170,6 +179,11 @@ Vec3 FrozenSurface::blend(const Vec3& p, const SurfaceLocation& loc, Vec3* norma
   for (int k = 0; k < 3; ++k) {
     if (!(loc.bary[k] != 0)) continue;
     const index_t v = mesh_.corner(f, k);
+    if (polyhedral(v)) {  // the fit does not resolve the surface here: the triangle itself
+      q += loc.bary[k] * flat;
+      n += loc.bary[k] * mesh_.face_area_vector(f).normalized();
+      continue;
+    }
     const Projection pr = project_onto_fit(geo_.fit[v], p);
     Vec3 point = pr.point;
     const double d2 = (point - flat).squaredNorm();

@@ -18,6 +18,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <cstdint>
 #include <vector>
 
 #include "core/surface_mesh.hpp"
@@ -76,6 +77,13 @@ class FrozenSurface {
   /// max(|kmin|, |kmax|) at frozen node v.
   double kappa(index_t v) const { return kappa_[v]; }
 
+  /// Nodes whose fit does not resolve the surface (remesh/features.hpp):
+  /// at the corners flagged here project() uses the frozen triangle itself
+  /// (its point under p and its normal) instead of the node's fit, and the
+  /// node's curvature is taken as at most 1 / mean_edge[v].
+  void set_polyhedral(std::vector<std::uint8_t> flat, const std::vector<double>& mean_edge);
+  bool polyhedral(index_t v) const { return !flat_.empty() && flat_[v]; }
+
   /// Greedy walk from `hint` to the frozen vertex nearest p, then the incident
   /// triangle (or, if p falls outside all of them, one of the next ring) whose
   /// plane holds p's projection with the best barycentric coordinates.
@@ -113,6 +121,7 @@ class FrozenSurface {
   VertexGeometry geo_;
   std::vector<double> rho0_;
   std::vector<double> kappa_;
+  std::vector<std::uint8_t> flat_;  ///< set_polyhedral(); empty = none
 };
 
 }  // namespace asmesh

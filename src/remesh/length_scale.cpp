@@ -87,7 +87,8 @@ LengthScale compute_length_scale(const FrozenSurface& frozen, const LengthScaleO
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
   for (index_t v = 0; v < n; ++v) errors.run([&] {
     if (mesh.vertex_deleted(v)) return;
-    const double L1 = curvature_length(geo.kmin[v], geo.kmax[v]);  // eq. (6)
+    double L1 = curvature_length(geo.kmin[v], geo.kmax[v]);  // eq. (6)
+    if (opt.min_L1 && !opt.min_L1->empty()) L1 = std::max(L1, (*opt.min_L1)[v]);
     // The other length scales of eq. (5): L0, L1 and the user's.
     double L = std::min(L0[mesh.surface_of(v)], L1);
     if (opt.user_L && !opt.user_L->empty()) {

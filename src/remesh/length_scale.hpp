@@ -22,6 +22,10 @@ struct LengthScaleOptions {
   /// the hook through which host callbacks (red-cell strain, surfactant
   /// gradients, ...) enter eq. (5).
   const std::vector<double>* user_L = nullptr;
+  /// Per frozen node lower bound on L1 (0 = none); empty = none. The
+  /// unresolved nodes of a non-smooth input get their mean edge length
+  /// (remesh/features.hpp).
+  const std::vector<double>* min_L1 = nullptr;
 };
 
 struct LengthScale {

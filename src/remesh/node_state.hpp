@@ -4,6 +4,7 @@
 // nodes are added.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "core/surface_mesh.hpp"
@@ -22,6 +23,10 @@ struct NodeState {
   std::vector<double> rho0;   ///< optimal density at the node, eq. (14)
   std::vector<double> kappa;  ///< max |principal curvature| at the node
   std::vector<Vec3> normal;   ///< smooth-surface normal at the node (for P, eq. 9)
+  /// Kept where it is (remesh/features.hpp: an unresolved node of a
+  /// non-smooth input, with ASM_PARAM_FEATURES): never moved or removed,
+  /// and no edge between two kept nodes is flipped.
+  std::vector<std::uint8_t> pinned;
 
   void resize(index_t n) {
     const std::size_t m = static_cast<std::size_t>(n);
@@ -30,7 +35,9 @@ struct NodeState {
     rho0.resize(m, 0.0);
     kappa.resize(m, 0.0);
     normal.resize(m, Vec3::UnitZ());
+    pinned.resize(m, 0);
   }
+  bool is_pinned(index_t v) const { return pinned[static_cast<std::size_t>(v)] != 0; }
   /// The frozen surface's point near x, searched from node v's hints.
   SurfacePoint project(const FrozenSurface& frozen, index_t v, const Vec3& x) const {
     return frozen.project(x, hint[v], face[v]);

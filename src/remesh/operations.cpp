@@ -111,9 +111,12 @@ long add_nodes(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeState& state,
     std::array<SurfacePoint, 3> sp;
     for (int k = 0; k < 3; ++k) {
       const index_t a = mesh.corner(f, k), b = mesh.corner(f, (k + 1) % 3);
-      sp[k] =
-          state.project(frozen, a, 0.5 * (mesh.position(a) + mesh.position(b)));
-      p[k] = sp[k].point;
+      const Vec3 m = 0.5 * (mesh.position(a) + mesh.position(b));
+      sp[k] = state.project(frozen, a, m);
+      // Between two kept nodes the edge is one of the input's (kept edges
+      // are never flipped, nor made by flips): its midpoint is on the
+      // polyhedron, which is the surface there (remesh/features.hpp).
+      p[k] = state.is_pinned(a) && state.is_pinned(b) ? m : sp[k].point;
     }
     std::array<index_t, 3> w;
     for (int k = 0; k < 3; ++k)
@@ -124,7 +127,11 @@ long add_nodes(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeState& state,
       continue;
     }
     state.resize(mesh.vertex_slots());
-    for (int k = 0; k < 3; ++k) state.sample(mid[k], sp[k]);
+    for (int k = 0; k < 3; ++k) {
+      state.sample(mid[k], sp[k]);
+      // On an edge between two kept nodes (a sharp edge): kept too.
+      state.pinned[mid[k]] = state.is_pinned(s.seeds[k]) && state.is_pinned(s.seeds[(k + 1) % 3]);
+    }
     added += 3;
     s.seeds.insert(s.seeds.end(), {w[0], w[1], w[2], mid[0], mid[1], mid[2]});
     for (const index_t v : s.seeds) {
@@ -204,7 +211,7 @@ long subtract_nodes(SurfaceMesh& mesh, const FrozenSurface& /*frozen*/, NodeStat
   for (const index_t v : nodes) {
     if (mesh.vertex_deleted(v)) continue;
     const int nc = mesh.valence(v);
-    if (nc < opt.reconnect.min_valence || nc > 7) continue;
+    if (nc < opt.reconnect.min_valence || nc > 7 || state.is_pinned(v)) continue;
     const double a0 = star_a0(mesh, targets, v);
     if (!(a0 > 0)) continue;
     const double ratio = star_area(mesh, v) / a0;
@@ -248,7 +255,7 @@ long subtract_low_valence(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeSt
   long removed = 0;
   std::vector<std::array<index_t, 3>> fill;
   for (const index_t v : low) {
-    if (mesh.vertex_deleted(v) || mesh.valence(v) >= 5) continue;
+    if (mesh.vertex_deleted(v) || mesh.valence(v) >= 5 || state.is_pinned(v)) continue;
     mesh.one_ring(v, s.ring);
     if (!best_fill(mesh, v, state.normal[v], s.ring, fill, 5) || !mesh.remove_vertex(v, fill))
       continue;

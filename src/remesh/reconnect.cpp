@@ -36,12 +36,27 @@ double delaunay_margin(const Vec3& x1, const Vec3& x2, const Vec3& x3, const Vec
 
 }  // namespace
 
+bool kept_edges_allow_flip(const SurfaceMesh& mesh, const NodeState& state, index_t n1, index_t n2,
+                           index_t n3, index_t n4) {
+  const bool old_kept = state.is_pinned(n3) && state.is_pinned(n4);
+  const bool new_kept = state.is_pinned(n1) && state.is_pinned(n2);
+  if (!old_kept && !new_kept) return true;
+  // A new kept edge only inside a kept quad (so it lies on the polyhedron).
+  if (new_kept && !old_kept) return false;
+  const Vec3 &x1 = mesh.position(n1), &x2 = mesh.position(n2), &x3 = mesh.position(n3),
+             &x4 = mesh.position(n4);
+  const Vec3 a = (x3 - x1).cross(x4 - x1), b = (x4 - x2).cross(x3 - x2);
+  // Coplanar (to round-off): the two triangles are parts of one flat piece.
+  return a.cross(b).norm() <= 1e-9 * a.norm() * b.norm();
+}
+
 bool should_flip(const SurfaceMesh& mesh, const NodeState& state, index_t h,
                  const ReconnectOptions& opt) {
   const index_t o = mesh.opposite(h);
   const index_t n3 = mesh.from(h), n4 = mesh.to(h);
   const index_t n1 = mesh.to(SurfaceMesh::next(h)), n2 = mesh.to(SurfaceMesh::next(o));
   if (n1 == n2) return false;
+  if (!kept_edges_allow_flip(mesh, state, n1, n2, n3, n4)) return false;
   const Vec3 &x1 = mesh.position(n1), &x2 = mesh.position(n2), &x3 = mesh.position(n3),
              &x4 = mesh.position(n4);
   const Vec3 d = x2 - x1;
@@ -163,6 +178,7 @@ long raise_valence(SurfaceMesh& mesh, const NodeState& state, const ReconnectOpt
           const index_t a = mesh.from(link), b = mesh.to(link);
           const index_t w = mesh.to(SurfaceMesh::next(o));
           if (w == v || mesh.valence(a) < 6 || mesh.valence(b) < 6) return;
+          if (!kept_edges_allow_flip(mesh, state, v, w, a, b)) return;
           const Vec3 &xv = mesh.position(v), &xw = mesh.position(w), &xa = mesh.position(a),
                      &xb = mesh.position(b);
           const Vec3 nva = (xa - xv).cross(xb - xv), nwa = (xb - xw).cross(xa - xw);

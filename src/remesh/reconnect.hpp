@@ -29,6 +29,15 @@ struct ReconnectOptions {
   int min_valence = 5;  ///< least Nc an end node (3, 4) may keep after a flip
 };
 
+/// Flipping edge n3-n4 of the quad n1, n3, n2, n4 into n1-n2, as far as the
+/// kept nodes of a non-smooth input allow (remesh/features.hpp): an edge
+/// between two kept nodes is flipped, and one made, only where the quad is
+/// flat (two coplanar triangles: no sharp edge between them), and one is
+/// made only inside a quad of kept nodes, so that every kept edge lies on
+/// the input's polyhedron.
+bool kept_edges_allow_flip(const SurfaceMesh& mesh, const NodeState& state, index_t n1, index_t n2,
+                           index_t n3, index_t n4);
+
 /// True if criterion (A.1) and the limits above favour flipping the edge of h.
 bool should_flip(const SurfaceMesh& mesh, const NodeState& state, index_t h,
                  const ReconnectOptions& options);

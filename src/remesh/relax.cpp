@@ -8,6 +8,20 @@
 
 namespace asmesh {
 
+namespace {
+
+// Node v to the frozen surface's point near x (sampled there); a kept node
+// (remesh/features.hpp) stays where it is.
+void move_to(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeState& state, index_t v,
+             const Vec3& x) {
+  if (state.is_pinned(v)) return;
+  const SurfacePoint s = state.project(frozen, v, x);
+  mesh.set_position(v, s.point);
+  state.sample(v, s);
+}
+
+}  // namespace
+
 void project_all(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeState& state) {
   const index_t n = mesh.vertex_slots();
   state.resize(n);
@@ -16,7 +30,7 @@ void project_all(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeState& stat
   for (index_t v = 0; v < n; ++v) errors.run([&] {
     if (mesh.vertex_deleted(v)) return;
     const SurfacePoint s = state.project(frozen, v, mesh.position(v));
-    mesh.set_position(v, s.point);
+    if (!state.is_pinned(v)) mesh.set_position(v, s.point);  // (kept nodes stay)
     state.sample(v, s);
   });
   errors.rethrow();
@@ -24,6 +38,10 @@ void project_all(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeState& stat
 
 Vec3 node_velocity(const SurfaceMesh& mesh, const NodeState& state, const Targets& t, index_t v,
                    StepScale* scale) {
+  if (state.is_pinned(v)) {  // kept where it is (remesh/features.hpp)
+    if (scale) *scale = StepScale{};
+    return Vec3::Zero();
+  }
   const Vec3& x = mesh.position(v);
   double lsum = 0, lmin = 1e300;
   int nc = 0;
@@ -108,9 +126,7 @@ RelaxResult relax_global(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeSta
     for (index_t v = 0; v < n; ++v) errors.run([&] {
       if (mesh.vertex_deleted(v)) return;
       x0[v] = mesh.position(v);
-      const SurfacePoint s = state.project(frozen, v, x0[v] + len[v].move(opt.step, v1[v]));
-      mesh.set_position(v, s.point);
-      state.sample(v, s);
+      move_to(mesh, frozen, state, v, x0[v] + len[v].move(opt.step, v1[v]));
     });
     errors.rethrow();
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
@@ -123,9 +139,7 @@ RelaxResult relax_global(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeSta
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
     for (index_t v = 0; v < n; ++v) errors.run([&] {
       if (mesh.vertex_deleted(v)) return;
-      const SurfacePoint s = state.project(frozen, v, x0[v] + len[v].move(opt.step, v1[v]));
-      mesh.set_position(v, s.point);
-      state.sample(v, s);
+      move_to(mesh, frozen, state, v, x0[v] + len[v].move(opt.step, v1[v]));
     });
     errors.rethrow();
     // Fold guard: nodes whose star folded go back to the step's start (two
@@ -142,9 +156,7 @@ RelaxResult relax_global(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeSta
 #pragma omp parallel for schedule(static) reduction(+ : reverted) if (n > kParallelMin)
       for (index_t v = 0; v < n; ++v) errors.run([&] {
         if (!revert[v]) return;
-        const SurfacePoint s = state.project(frozen, v, x0[v]);
-        mesh.set_position(v, s.point);
-        state.sample(v, s);
+        move_to(mesh, frozen, state, v, x0[v]);
         was_held[v] = 1;
         ++reverted;
       });
@@ -250,10 +262,7 @@ RelaxResult relax_active(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeSta
 #pragma omp for schedule(static)
       for (index_t i = 0; i < nm; ++i) errors.run([&] {
         const index_t v = s.moving[i];
-        const SurfacePoint p =
-            state.project(frozen, v, s.x0[v] + s.len[v].move(opt.step, s.v1[v]));
-        mesh.set_position(v, p.point);
-        state.sample(v, p);
+        move_to(mesh, frozen, state, v, s.x0[v] + s.len[v].move(opt.step, s.v1[v]));
       });
 #pragma omp for schedule(static)
       for (index_t i = 0; i < nm; ++i) errors.run([&] {
@@ -263,10 +272,7 @@ RelaxResult relax_active(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeSta
 #pragma omp for schedule(static)
       for (index_t i = 0; i < nm; ++i) errors.run([&] {
         const index_t v = s.moving[i];
-        const SurfacePoint p =
-            state.project(frozen, v, s.x0[v] + s.len[v].move(opt.step, s.v1[v]));
-        mesh.set_position(v, p.point);
-        state.sample(v, p);
+        move_to(mesh, frozen, state, v, s.x0[v] + s.len[v].move(opt.step, s.v1[v]));
         s.held[v] = 0;
       });
     }
@@ -287,9 +293,7 @@ RelaxResult relax_active(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeSta
         for (index_t i = 0; i < nm; ++i) errors.run([&] {
           const index_t v = s.moving[i];
           if (!s.revert[v]) return;
-          const SurfacePoint p = state.project(frozen, v, s.x0[v]);
-          mesh.set_position(v, p.point);
-          state.sample(v, p);
+          move_to(mesh, frozen, state, v, s.x0[v]);
           s.held[v] = 1;
           ++reverted;
         });
@@ -330,10 +334,7 @@ RelaxResult relax_local(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeStat
     for (std::size_t i = 0; i < m; ++i) {
       const index_t v = nodes[i];
       s.x0[i] = mesh.position(v);
-      const SurfacePoint p =
-          state.project(frozen, v, s.x0[i] + s.len[i].move(opt.step, s.v1[i]));
-      mesh.set_position(v, p.point);
-      state.sample(v, p);
+      move_to(mesh, frozen, state, v, s.x0[i] + s.len[i].move(opt.step, s.v1[i]));
     }
     for (std::size_t i = 0; i < m; ++i) {
       const index_t v = nodes[i];
@@ -342,9 +343,7 @@ RelaxResult relax_local(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeStat
     }
     for (std::size_t i = 0; i < m; ++i) {
       const index_t v = nodes[i];
-      const SurfacePoint p = state.project(frozen, v, s.x1[i]);
-      mesh.set_position(v, p.point);
-      state.sample(v, p);
+      move_to(mesh, frozen, state, v, s.x1[i]);
     }
     for (int round = 0; round < 3; ++round) {  // fold guard, as in relax_global
       int reverted = 0;
@@ -352,9 +351,7 @@ RelaxResult relax_local(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeStat
         const index_t v = nodes[i];
         if ((mesh.position(v) - s.x0[i]).squaredNorm() > 0 &&
             step_folds(mesh, state, v, s.fold0[i])) {
-          const SurfacePoint p = state.project(frozen, v, s.x0[i]);
-          mesh.set_position(v, p.point);
-          state.sample(v, p);
+          move_to(mesh, frozen, state, v, s.x0[i]);
           ++reverted;
         }
       }

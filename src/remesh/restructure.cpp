@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "remesh/features.hpp"
 #include "remesh/field_transfer.hpp"
 #include "remesh/frozen_surface.hpp"
 #include "remesh/length_scale.hpp"
@@ -101,8 +102,12 @@ std::string output_problem(const SurfaceMesh& work, const FrozenSurface& frozen,
       return os.str();
     }
     index_t bad = kInvalid;
+    // (A kept node of a sharp edge has no one normal: only the test against
+    // the stars below applies at its corner.)
     for (int k = 0; k < 3 && bad == kInvalid; ++k)
-      if (!(a.dot(state.normal[work.corner(f, k)]) > kFoldCos * a.norm())) bad = work.corner(f, k);
+      if (!state.is_pinned(work.corner(f, k)) &&
+          !(a.dot(state.normal[work.corner(f, k)]) > kFoldCos * a.norm()))
+        bad = work.corner(f, k);
     const index_t c0 = work.corner(f, 0);
     if (bad == kInvalid &&
         !(a.dot(area[c0] + area[work.corner(f, 1)] + area[work.corner(f, 2)]) > 0))
@@ -123,7 +128,11 @@ std::string output_problem(const SurfaceMesh& work, const FrozenSurface& frozen,
           least = std::min(least, n[m.from(h)].dot(n[m.to(h)]));
       return least;
     };
-    const double out = least_dot(work, state.normal.data());
+    // (Kept nodes: their stars' area-weighted normals.)
+    std::vector<Vec3> normal = state.normal;
+    for (index_t v = 0; v < work.vertex_slots(); ++v)
+      if (!work.vertex_deleted(v) && state.is_pinned(v)) normal[v] = area[v];
+    const double out = least_dot(work, normal.data());
     // (At 90 degrees a coarse but sound mesh was refused: a level-2 star
     // restructured at alpha 1, where edges are as long as the radii of
     // curvature, had an edge with normals 90.2 degrees apart in one build.)
@@ -196,35 +205,6 @@ long faces_against_fits(const FrozenSurface& frozen) {
   return n;
 }
 
-// Nodes of the (repaired) input whose fitted curvature times their mean
-// edge length exceeds 1: edges longer than the radius of curvature, where
-// no local fit can represent the surface. Returns the count; `worst` and
-// `worst_node` get the largest value and its node.
-long nodes_beyond_resolution(const FrozenSurface& frozen, double& worst, index_t& worst_node) {
-  const SurfaceMesh& m = frozen.mesh();
-  const VertexGeometry& g = frozen.geometry();
-  long n = 0;
-  worst = 0;
-  worst_node = kInvalid;
-  for (index_t v = 0; v < m.vertex_slots(); ++v) {
-    if (m.vertex_deleted(v)) continue;
-    double sum = 0;
-    int k = 0;
-    m.for_each_outgoing(v, [&](index_t h) {
-      sum += (m.position(m.to(h)) - m.position(v)).norm();
-      ++k;
-    });
-    if (k == 0) continue;
-    const double kh = std::max(std::fabs(g.kmin[v]), std::fabs(g.kmax[v])) * sum / k;
-    if (kh > 1) ++n;
-    if (kh > worst) {
-      worst = kh;
-      worst_node = v;
-    }
-  }
-  return n;
-}
-
 }  // namespace
 
 RestructureReport restructure(SurfaceMesh& mesh, const Params& params,
@@ -238,6 +218,7 @@ RestructureReport restructure(SurfaceMesh& mesh, const Params& params,
   const double c2 = params.get(ASM_PARAM_GAP_COEFFICIENT);
   const std::int64_t max_passes = params.get_int(ASM_PARAM_MAX_PASSES);
   const std::int64_t max_vertices = params.get_int(ASM_PARAM_MAX_VERTICES);
+  const bool features = params.get_int(ASM_PARAM_FEATURES) != 0;
   check_positive(alpha, "alpha");
   check_positive(eps, "epsilon");
   check_positive(step, "relax_step");
@@ -290,6 +271,14 @@ RestructureReport restructure(SurfaceMesh& mesh, const Params& params,
     }
   }
   FrozenSurface frozen(work, tuning.geometry);
+  // Sharp edges, corners and cone points (remesh/features.hpp): kept, on
+  // the polyhedron, with L1 no shorter than their edges.
+  Unresolved unresolved;
+  if (features) {
+    unresolved = unresolved_nodes(frozen);
+    if (unresolved.count > 0) frozen.set_polyhedral(unresolved.flag, unresolved.mean_edge);
+    rep.kept_nodes = unresolved.count;
+  }
 
   // Length scale and rho0 on the frozen nodes, once per call (eq. 5-8, 14).
   std::vector<double> user_L;
@@ -302,6 +291,13 @@ RestructureReport restructure(SurfaceMesh& mesh, const Params& params,
   lso.L0 = L0;
   lso.c2 = c2;
   lso.user_L = &user_L;
+  std::vector<double> min_L1;
+  if (unresolved.count > 0) {
+    min_L1.assign(unresolved.flag.size(), 0.0);
+    for (std::size_t v = 0; v < min_L1.size(); ++v)
+      if (unresolved.flag[v]) min_L1[v] = unresolved.mean_edge[v] / alpha;
+    lso.min_L1 = &min_L1;
+  }
   LengthScale ls = compute_length_scale(frozen, lso);
   rep.target_nodes = integrate_density(frozen.mesh(), ls.rho0);
   // The node cap, before refining (N ~ integral of rho0, Sec. 2.1; the 5%
@@ -325,6 +321,7 @@ RestructureReport restructure(SurfaceMesh& mesh, const Params& params,
   NodeState state;
   state.resize(work.vertex_slots());
   for (index_t v = 0; v < work.vertex_slots(); ++v) state.hint[v] = v;
+  if (unresolved.count > 0) state.pinned = kept_band(work, unresolved.flag);
   project_all(work, frozen, state);
 
   Targets targets;
@@ -393,6 +390,7 @@ RestructureReport restructure(SurfaceMesh& mesh, const Params& params,
       moved.rho0[w] = state.rho0[v];
       moved.kappa[w] = state.kappa[v];
       moved.normal[w] = state.normal[v];
+      moved.pinned[w] = state.pinned[v];
     }
     state = std::move(moved);
     for (index_t v : lists[0]) act.retarget.add(map[v]);
@@ -541,20 +539,20 @@ RestructureReport restructure(SurfaceMesh& mesh, const Params& params,
     const std::string problem = output_problem(work, frozen, state);
     if (!problem.empty()) {
       const long against = faces_against_fits(frozen);
-      double worst_kh = 0;
-      index_t worst_node = kInvalid;
       std::string why;
       if (against > 0)
         why = "the input does not resolve its own surface (" + std::to_string(against) +
               " of its triangles face against the local surface fits at their corners): refine "
               "it; ";
-      else if (const long coarse = nodes_beyond_resolution(frozen, worst_kh, worst_node);
-               coarse > 0) {
+      else if (const Unresolved u = unresolved_nodes(frozen); u.count > 0) {
         std::ostringstream os;
-        os << std::setprecision(3) << "the input does not resolve its own surface (" << coarse
-           << " of its nodes have edges longer than their fitted radius of curvature, up to "
-           << worst_kh << " times at input node " << kept[static_cast<std::size_t>(worst_node)]
-           << "): refine it; ";
+        os << std::setprecision(3) << "the input does not resolve its own surface (" << u.count
+           << " of its nodes have edges longer than their fitted radius of curvature or fits "
+              "turned against their triangles, up to "
+           << u.worst_kh << " times the radius at input node "
+           << kept[static_cast<std::size_t>(u.worst_node)] << "): refine it"
+           << (features ? "" : ", or set ASM_PARAM_FEATURES = 1 if it has sharp edges or corners")
+           << "; ";
         why = os.str();
       }
       fail(ASM_E_INVALID_MESH, "restructuring this mesh failed: ", problem, " after ", rep.passes,

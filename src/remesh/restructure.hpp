@@ -80,6 +80,7 @@ struct RestructureReport {
   long added = 0, removed = 0, flips = 0;
   long blocked_subtractions = 0;  ///< regions over-resolved where no fill qualified
   long repairs = 0;               ///< operations of the input repair
+  long kept_nodes = 0;            ///< unresolved input nodes kept in place (ASM_PARAM_FEATURES)
   int passes = 0;
   long relax_iterations = 0;  ///< global + local Heun steps
   double energy_before = 0;   ///< eq. (1) on the (repaired) input

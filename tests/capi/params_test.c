@@ -31,6 +31,7 @@ static const key_info keys[] = {
     {ASM_PARAM_BEM_TOLERANCE, "bem_tolerance", ASM_PARAM_TYPE_DOUBLE, 1e-8},
     {ASM_PARAM_BEM_MAX_ITERATIONS, "bem_max_iterations", ASM_PARAM_TYPE_INT, 200},
     {ASM_PARAM_NORMAL_VELOCITY, "normal_velocity", ASM_PARAM_TYPE_INT, 1},
+    {ASM_PARAM_FEATURES, "features", ASM_PARAM_TYPE_INT, 0},
 };
 #define N_KEYS (sizeof keys / sizeof keys[0])
 

@@ -48,6 +48,7 @@ struct RemeshOptions {
   double gap_coefficient = 0.0;
   double epsilon = 0.05;
   int64_t max_passes = 100;
+  bool features = false;
   bool json = false;
 };
 
@@ -71,6 +72,7 @@ void run(const RemeshOptions& o) {
   params.set_double(ASM_PARAM_GAP_COEFFICIENT, o.gap_coefficient);
   params.set_double(ASM_PARAM_EPSILON, o.epsilon);
   params.set_int(ASM_PARAM_MAX_PASSES, o.max_passes);
+  params.set_int(ASM_PARAM_FEATURES, o.features ? 1 : 0);
   // The output's extension is checked before the (possibly long) run.
   const std::string ext = extension_of(o.out.path);
   if (o.out.quantization != 0 && ext != "drc" && ext != "draco")
@@ -169,6 +171,9 @@ void register_remesh(CLI::App& app) {
       ->type_name("C2");
   sub->add_option("--epsilon", o.epsilon, "Equilibration tolerance of eq. (11)")->type_name("E");
   sub->add_option("--max-passes", o.max_passes, "Cap on the restructuring passes")->type_name("N");
+  sub->add_flag("--features", o.features,
+                "Keep the nodes the surface fits do not resolve (sharp edges, corners, cone points "
+                "of CAD or scanned input) in place instead of refining or refusing them");
   sub->add_flag("--json", o.json, "Print one JSON object instead (keys: docs/cli.md)");
   sub->callback([opts] { run(*opts); });
 }

@@ -49,6 +49,8 @@ impl Param {
     pub const BEM_MAX_ITERATIONS: Param = Param(sys::ASM_PARAM_BEM_MAX_ITERATIONS);
     /// int, 1 = move nodes with n (n . u) only; 0 = with u
     pub const NORMAL_VELOCITY: Param = Param(sys::ASM_PARAM_NORMAL_VELOCITY);
+    /// int, 1 = restructuring keeps sharp edges, corners and cone points; 0
+    pub const FEATURES: Param = Param(sys::ASM_PARAM_FEATURES);
 
     /// The library's lower-case name ("alpha", ...), `None` for an unknown key.
     pub fn name(self) -> Option<&'static str> {

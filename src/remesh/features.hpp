@@ -1,0 +1,48 @@
+// Non-smooth input: the nodes whose local fit does not resolve the surface
+// (sharp edges and corners of CAD parts, cone points such as the poles of
+// the bumpy sphere r = 1 + 0.3 sin 5t cos 4p), and what restructuring does
+// with them when ASM_PARAM_FEATURES = 1 (docs/remesher.md, "Sharp features").
+//
+// A node is unresolved when its largest fitted principal curvature times its
+// mean edge length exceeds 1 (edges longer than the radius of curvature: no
+// parabolic or quadric fit through its neighbours represents the surface,
+// and eq. 6 would ask for ever smaller edges at every resolution), or when
+// its fitted normal stands more than 60 degrees off the area-weighted normal
+// of its triangles (a fit turned over by the neighbours across a ridge).
+//
+// With features on, such nodes are kept: they do not move, are not removed,
+// and no edge between two of them is flipped; a node added on an edge
+// between two of them is kept too and lies on that edge. The frozen surface
+// is the polyhedron at their corners (FrozenSurface::set_polyhedral), and
+// their length scale L1 is at least their mean edge length, so the mesh
+// around them is graded down to the input's own resolution there instead
+// of without bound.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "remesh/frozen_surface.hpp"
+
+namespace asmesh {
+
+/// What unresolved_nodes() found.
+struct Unresolved {
+  std::vector<std::uint8_t> flag;  ///< per frozen vertex slot: 1 = unresolved
+  std::vector<double> mean_edge;   ///< per frozen vertex slot: mean length of its edges
+  long count = 0;
+  double worst_kh = 0;            ///< largest kappa * mean edge over all nodes
+  index_t worst_node = kInvalid;  ///< where it is
+};
+
+/// The criterion of the header comment on every live frozen node.
+Unresolved unresolved_nodes(const FrozenSurface& frozen);
+
+/// The nodes kept in place: the flagged ones and their neighbours. (With
+/// the flagged ones alone, relaxed nodes next to a sharp edge slid over it
+/// onto the edge itself: on the other side of a ridge of the polyhedron
+/// there is no triangle of their side to hold them. A ring of kept nodes
+/// is a barrier the fold guard of the relaxation enforces.)
+std::vector<std::uint8_t> kept_band(const SurfaceMesh& mesh, const std::vector<std::uint8_t>& flag);
+
+}  // namespace asmesh
