@@ -2,6 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <limits>
+#include <queue>
+#include <utility>
+
+#include "remesh/length_scale.hpp"
 
 namespace asmesh {
 
@@ -9,6 +15,10 @@ namespace {
 
 // A fitted normal more than 60 degrees off its star's area-weighted normal.
 constexpr double kTurnedCos = 0.5;
+// An edge whose two triangles turn by more than 60 degrees: a sharp edge.
+// (On a smooth surface meshed to kappa h <= 1 adjacent triangles turn by
+// about kappa h radians, at most 57 degrees; a cube's edges turn by 90.)
+constexpr double kSharpCos = 0.5;
 
 }  // namespace
 
@@ -44,6 +54,22 @@ Unresolved unresolved_nodes(const FrozenSurface& frozen) {
       ++u.count;
     }
   }
+  // Sharp edges: both ends (whatever their fits say; the fits of a node on
+  // a crease may look resolved where its ring is mostly on one side).
+  for (index_t h = 0; h < 3 * m.face_slots(); ++h) {
+    if (m.face_deleted(SurfaceMesh::face_of(h))) continue;
+    const index_t a = m.from(h), b = m.to(h);
+    if (a > b) continue;  // each edge once
+    const Vec3 na = m.face_area_vector(SurfaceMesh::face_of(h));
+    const Vec3 nb = m.face_area_vector(SurfaceMesh::face_of(m.opposite(h)));
+    const double nn = na.norm() * nb.norm();
+    if (!(nn > 0) || na.dot(nb) > kSharpCos * nn) continue;
+    for (const index_t v : {a, b})
+      if (!u.flag[v]) {
+        u.flag[v] = 1;
+        ++u.count;
+      }
+  }
   return u;
 }
 
@@ -54,6 +80,39 @@ std::vector<std::uint8_t> kept_band(const SurfaceMesh& mesh,
     if (!mesh.vertex_deleted(v) && flag[v])
       mesh.for_each_outgoing(v, [&](index_t h) { band[mesh.to(h)] = 1; });
   return band;
+}
+
+void grade_from_kept(const SurfaceMesh& mesh, const std::vector<std::uint8_t>& band, double alpha,
+                     std::vector<double>& L, std::vector<double>& rho0) {
+  const index_t n = mesh.vertex_slots();
+  const double slope = kKeptGrading / alpha;
+  std::vector<double> bound(static_cast<std::size_t>(n), std::numeric_limits<double>::infinity());
+  using Item = std::pair<double, index_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;  // Dijkstra
+  for (index_t v = 0; v < n; ++v)
+    if (!mesh.vertex_deleted(v) && band[v]) {
+      bound[v] = L[v];
+      queue.emplace(L[v], v);
+    }
+  while (!queue.empty()) {
+    const double b = queue.top().first;
+    const index_t v = queue.top().second;
+    queue.pop();
+    if (b > bound[v]) continue;
+    mesh.for_each_outgoing(v, [&](index_t h) {
+      const index_t w = mesh.to(h);
+      const double c = b + slope * (mesh.position(w) - mesh.position(v)).norm();
+      if (c < bound[w]) {
+        bound[w] = c;
+        queue.emplace(c, w);
+      }
+    });
+  }
+  for (index_t v = 0; v < n; ++v)
+    if (!mesh.vertex_deleted(v) && bound[v] < L[v]) {
+      L[v] = bound[v];
+      rho0[v] = kC0 / (alpha * alpha * L[v] * L[v]);  // eq. (14)
+    }
 }
 
 }  // namespace asmesh

@@ -8,7 +8,9 @@
 // parabolic or quadric fit through its neighbours represents the surface,
 // and eq. 6 would ask for ever smaller edges at every resolution), or when
 // its fitted normal stands more than 60 degrees off the area-weighted normal
-// of its triangles (a fit turned over by the neighbours across a ridge).
+// of its triangles (a fit turned over by the neighbours across a ridge), or
+// when it ends an edge whose two triangles turn by more than 60 degrees (a
+// sharp edge: found so on every round's input, whatever the fits say).
 //
 // With features on, such nodes are kept: they do not move, are not removed,
 // and no edge between two of them is flipped; a node added on an edge
@@ -44,5 +46,19 @@ Unresolved unresolved_nodes(const FrozenSurface& frozen);
 /// there is no triangle of their side to hold them. A ring of kept nodes
 /// is a barrier the fold guard of the relaxation enforces.)
 std::vector<std::uint8_t> kept_band(const SurfaceMesh& mesh, const std::vector<std::uint8_t>& flag);
+
+/// How fast the target edge may grow away from kept nodes: by at most
+/// kKeptGrading times the distance (a ratio of about 1.5 between
+/// neighbouring edges). Without it the target jumped from the kept band's
+/// input spacing to the faces' (3x on a cube of 16 x 16 squares per face at
+/// alpha 0.3) within one ring, and the nodes there, pulled towards the band
+/// they cannot pass, never came below epsilon (max |xdot| 1.39 for 90 passes).
+constexpr double kKeptGrading = 0.5;
+
+/// Limits L (and rho0 with it, eq. 14) on the frozen mesh to
+/// L(v) <= L(k) + kKeptGrading / alpha * d(k, v) over the kept nodes k
+/// (`band`), d the shortest path along edges.
+void grade_from_kept(const SurfaceMesh& mesh, const std::vector<std::uint8_t>& band, double alpha,
+                     std::vector<double>& L, std::vector<double>& rho0);
 
 }  // namespace asmesh

@@ -64,6 +64,10 @@ void FrozenSurface::set_polyhedral(std::vector<std::uint8_t> flat,
 
 void FrozenSurface::best_face_around(index_t v, const Vec3& p, SurfaceLocation& best,
                                      double& score) const {
+  if (!flat_.empty()) {
+    best_face_near_ridges(v, p, best, score);
+    return;
+  }
   mesh_.for_each_outgoing(v, [&](index_t h) {
     const index_t f = SurfaceMesh::face_of(h);
     const Vec3 b =
@@ -78,10 +82,44 @@ void FrozenSurface::best_face_around(index_t v, const Vec3& p, SurfaceLocation& 
   });
 }
 
+void FrozenSurface::best_face_near_ridges(index_t v, const Vec3& p, SurfaceLocation& best,
+                                          double& score) const {
+  // Next to a sharp edge a point over one side also projects into the
+  // triangles of the other side, on or near their border (a point of a cube
+  // face near its edge lies in the prism of the adjacent face's triangle):
+  // among the triangles that hold p's projection (to kInside), the one
+  // whose plane is nearest. Scores above 1 rank such triangles (2 - the
+  // plane distance over the triangle's longest edge), so that a later star
+  // searched by locate() compares the same way.
+  constexpr double kInside = -1e-9;
+  mesh_.for_each_outgoing(v, [&](index_t h) {
+    const index_t f = SurfaceMesh::face_of(h);
+    const Vec3 &a = mesh_.position(mesh_.corner(f, 0)), &c1 = mesh_.position(mesh_.corner(f, 1)),
+               &c2 = mesh_.position(mesh_.corner(f, 2));
+    const Vec3 nrm = (c1 - a).cross(c2 - a);
+    const Vec3 b = barycentric(p, a, c1, c2, nrm);
+    double s = b.minCoeff();
+    const double nn = nrm.norm();
+    if (s >= kInside && nn > 0) {
+      const double edge = std::sqrt(
+          std::max({(c1 - a).squaredNorm(), (c2 - c1).squaredNorm(), (a - c2).squaredNorm()}));
+      s = 2.0 - std::min(1.0, std::abs(nrm.dot(p - a)) / (nn * edge));
+    }
+    if (s > score) {
+      score = s;
+      best.face = f;
+      best.bary = b;
+    }
+  });
+}
+
 SurfaceLocation FrozenSurface::locate(const Vec3& p, index_t hint, index_t face_hint) const {
   SurfaceLocation loc;
+  // (Not at a kept, polyhedral corner: there the triangle of the other side
+  // of a sharp edge can hold the point too; best_face_near_ridges decides.)
   if (face_hint >= 0 && face_hint < mesh_.face_slots() && !mesh_.face_deleted(face_hint) &&
-      p.allFinite()) {
+      p.allFinite() && !polyhedral(mesh_.corner(face_hint, 0)) &&
+      !polyhedral(mesh_.corner(face_hint, 1)) && !polyhedral(mesh_.corner(face_hint, 2))) {
     const Vec3& a = mesh_.position(mesh_.corner(face_hint, 0));
     const Vec3& c1 = mesh_.position(mesh_.corner(face_hint, 1));
     const Vec3& c2 = mesh_.position(mesh_.corner(face_hint, 2));
@@ -130,7 +168,9 @@ SurfaceLocation FrozenSurface::locate(const Vec3& p, index_t hint, index_t face_
   loc.vertex = v;
   double score = -std::numeric_limits<double>::infinity();
   best_face_around(v, p, loc, score);
-  if (score < -kOutside) {
+  // (Near ridges, also where no triangle of the star has p on its plane:
+  // the nearest vertex can be across the ridge from p's own triangle.)
+  if (score < -kOutside || (!flat_.empty() && score < 2.0 - 1e-12)) {
     // p projects well outside the star of its nearest vertex (non-Delaunay
     // input): try the stars of its neighbours too. (Slightly outside is the
     // rule next to a convex vertex, where the point lies above the vertex

@@ -111,6 +111,9 @@ class FrozenSurface {
 
  private:
   void best_face_around(index_t v, const Vec3& p, SurfaceLocation& best, double& score) const;
+  /// best_face_around where some corners are polyhedral (set_polyhedral).
+  void best_face_near_ridges(index_t v, const Vec3& p, SurfaceLocation& best,
+                             double& score) const;
   /// loc = vertex v (weight 1 at its corner of one of its triangles).
   void at_vertex(index_t v, SurfaceLocation& loc) const;
   /// The blend of the corners' fit projections of p at `loc` (weights

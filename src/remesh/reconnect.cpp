@@ -72,6 +72,11 @@ bool should_flip(const SurfaceMesh& mesh, const NodeState& state, index_t h,
     const double s1 = std::abs((circumcenter(x1, x3, x4) - x1).dot(e));
     const double s2 = std::abs((circumcenter(x2, x3, x4) - x2).dot(e));
     if (!(l < s1 + s2)) return false;  // criterion (A.1)
+    // Kept nodes never move, so four of them on a circle (a grid square of
+    // a CAD face) would flip to and fro forever: there a flip must gain.
+    if (state.is_pinned(n1) && state.is_pinned(n2) && state.is_pinned(n3) && state.is_pinned(n4) &&
+        !(l < (s1 + s2) * (1 - 1e-6)))
+      return false;
   }
   const double kappa = std::max(std::max(state.kappa[n1], state.kappa[n2]),
                                 std::max(state.kappa[n3], state.kappa[n4]));

@@ -24,9 +24,34 @@ bool sane_flip(const SurfaceMesh& mesh, index_t h) {
   return area(a, d, c).dot(old) > 0 && area(b, c, d).dot(old) > 0;
 }
 
+// The triangles of the edge of h lie in one plane (to round-off).
+bool flat_pair(const SurfaceMesh& mesh, index_t h) {
+  const Vec3 a = mesh.face_area_vector(SurfaceMesh::face_of(h));
+  const Vec3 b = mesh.face_area_vector(SurfaceMesh::face_of(mesh.opposite(h)));
+  return a.cross(b).norm() <= 1e-9 * a.norm() * b.norm();
+}
+
+// The triangles of the edge of h turn by less than 60 degrees (no sharp edge).
+bool smooth_pair(const SurfaceMesh& mesh, index_t h) {
+  const Vec3 a = mesh.face_area_vector(SurfaceMesh::face_of(h));
+  const Vec3 b = mesh.face_area_vector(SurfaceMesh::face_of(mesh.opposite(h)));
+  return a.dot(b) > 0.5 * a.norm() * b.norm();
+}
+
+// Every triangle around v lies in one plane (to round-off); with `smooth`,
+// no edge around v is sharp.
+bool flat_star(const SurfaceMesh& mesh, index_t v, bool smooth = false) {
+  bool ok = true;
+  mesh.for_each_outgoing(v, [&](index_t h) {
+    ok = ok && (smooth ? smooth_pair(mesh, h) && smooth_pair(mesh, SurfaceMesh::next(h))
+                       : flat_pair(mesh, h));
+  });
+  return ok;
+}
+
 }  // namespace
 
-long repair_valence(SurfaceMesh& mesh) {
+long repair_valence(SurfaceMesh& mesh, bool keep_shape) {
   // 12 nodes (the icosahedron) is the least a closed surface with Nc >= 5 can have.
   std::vector<index_t> count(static_cast<std::size_t>(mesh.surface_count()), 0);
   for (index_t v = 0; v < mesh.vertex_slots(); ++v)
@@ -46,6 +71,7 @@ long repair_valence(SurfaceMesh& mesh) {
       const int nc = mesh.valence(v);
       if (nc >= 5) continue;
       if (nc == 3) {
+        if (keep_shape && !flat_star(mesh, v, sweep >= 5)) continue;
         mesh.one_ring(v, ring);
         if (mesh.remove_vertex(v, {{{ring[0], ring[1], ring[2]}}})) ++changed;
         continue;
@@ -56,14 +82,15 @@ long repair_valence(SurfaceMesh& mesh) {
       mesh.for_each_outgoing(v, [&](index_t h) {
         const index_t link = SurfaceMesh::next(h);
         const int m = std::min(mesh.valence(mesh.from(link)), mesh.valence(mesh.to(link)));
-        if (m > best_val && mesh.can_flip(link) && sane_flip(mesh, link)) {
+        if (m > best_val && mesh.can_flip(link) && sane_flip(mesh, link) &&
+            (!keep_shape || flat_pair(mesh, link) || (sweep >= 5 && smooth_pair(mesh, link)))) {
           best_val = m;
           best = link;
         }
       });
       if (best != kInvalid && mesh.flip(best)) {
         ++changed;
-      } else if (sweep >= 10) {
+      } else if (sweep >= 10 && (!keep_shape || flat_star(mesh, v, sweep >= 15))) {
         // No flip helps: remove the node (its ring nodes lose one neighbour
         // and are treated in the next sweep).
         mesh.one_ring(v, ring);

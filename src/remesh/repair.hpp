@@ -15,7 +15,13 @@ namespace asmesh {
 /// Raises every node to Nc >= 5 (flips and removals only: no node moves).
 /// Returns the number of operations; throws Error(ASM_E_INVALID_MESH) saying
 /// why if it cannot (e.g. a surface with fewer than 12 nodes). The mesh is
-/// compacted on success.
-long repair_valence(SurfaceMesh& mesh);
+/// compacted on success. With `keep_shape` (ASM_PARAM_FEATURES, where the
+/// input's polyhedron is the surface at its sharp edges) flips between
+/// coplanar triangles and removals of nodes whose triangles are coplanar
+/// come first, so that a flat piece of the polyhedron stays as it is;
+/// where those do not suffice (a cone point: nothing is flat) flips and
+/// removals follow that cross no sharp edge (triangles turning by more than
+/// 60 degrees).
+long repair_valence(SurfaceMesh& mesh, bool keep_shape = false);
 
 }  // namespace asmesh

@@ -250,7 +250,7 @@ RestructureReport restructure(SurfaceMesh& mesh, const Params& params,
     id.values.resize(static_cast<std::size_t>(work.vertex_slots()));
     for (index_t v = 0; v < work.vertex_slots(); ++v) id.values[v] = v;
     work.fields().push_back(std::move(id));
-    rep.repairs = repair_valence(work);
+    rep.repairs = repair_valence(work, features);
     const FieldData& f = work.fields().back();
     kept.resize(static_cast<std::size_t>(work.vertex_slots()));
     for (index_t v = 0; v < work.vertex_slots(); ++v) kept[v] = static_cast<index_t>(f.values[v]);
@@ -299,6 +299,8 @@ RestructureReport restructure(SurfaceMesh& mesh, const Params& params,
     lso.min_L1 = &min_L1;
   }
   LengthScale ls = compute_length_scale(frozen, lso);
+  if (unresolved.count > 0)
+    grade_from_kept(frozen.mesh(), kept_band(frozen.mesh(), unresolved.flag), alpha, ls.L, ls.rho0);
   rep.target_nodes = integrate_density(frozen.mesh(), ls.rho0);
   // The node cap, before refining (N ~ integral of rho0, Sec. 2.1; the 5%
   // margin covers the scatter of the final count about it).

@@ -95,6 +95,14 @@ Measures measure(const asm_mesh* m) {
   return r;
 }
 
+// The cube to round-off: edges and corners kept.
+void expect_the_cube(const Measures& out) {
+  EXPECT_NEAR(out.volume, 8.0, 1e-12);
+  EXPECT_NEAR(out.area, 24.0, 1e-12);
+  EXPECT_LT(out.off_surface, 1e-12);
+  EXPECT_EQ(out.corners, 8);
+}
+
 asm_params* params(double alpha, int features) {
   asm_params* p = nullptr;
   EXPECT_EQ(asm_params_create(&p), ASM_OK);
@@ -104,48 +112,52 @@ asm_params* params(double alpha, int features) {
   return p;
 }
 
-// Converged cases: the grid cubes of 6 and 8 squares per edge at alpha 0.3
+// The grid cubes of 6, 8 and 16 squares per edge at alpha 0.5 to 0.1 keep
+// their edges and corners exactly; all but one (6 squares at 0.5) converge
 // (docs/remesher.md, "Sharp features", has the table).
 TEST(RemeshFeatures, CubeKeepsItsEdgesAndCorners) {
-  for (int n : {6, 8}) {
-    SCOPED_TRACE("grid " + std::to_string(n));
-    asm_mesh* m = grid_cube(n);
+  struct Case {
+    int n;
+    double alpha;
+  };
+  for (const Case c : {Case{8, 0.3}, Case{8, 0.5}, Case{8, 0.1}, Case{6, 0.3}, Case{6, 0.2},
+                       Case{16, 0.3}, Case{16, 0.1}}) {
+    SCOPED_TRACE("grid " + std::to_string(c.n) + ", alpha " + std::to_string(c.alpha));
+    asm_mesh* m = grid_cube(c.n);
     const Measures in = measure(m);
-    asm_params* p = params(0.3, 1);
+    asm_params* p = params(c.alpha, 1);
     asm_restructure_report r;
     r.struct_size = sizeof r;
     EXPECT_EQ(asm_restructure(m, p, &r), ASM_OK) << asm_last_error();
     const Measures out = measure(m);
     EXPECT_NE(out.nodes, in.nodes);  // it was restructured
     EXPECT_GT(r.nodes_added + r.nodes_removed, 0);
-    EXPECT_NEAR(out.volume, 8.0, 1e-12);
-    EXPECT_NEAR(out.area, 24.0, 1e-12);
-    EXPECT_LT(out.off_surface, 1e-12);
-    EXPECT_EQ(out.corners, 8);
+    expect_the_cube(out);
     asm_params_destroy(p);
     asm_mesh_destroy(m);
   }
 }
 
-// Where the passes do not settle (finer or coarser alpha) the call still
-// keeps the contract: ASM_OK or ASM_E_NOT_CONVERGED with a valid, closed
-// mesh near the cube. (Those meshes do not always keep the edges exactly:
-// docs/remesher.md, "Sharp features", open points.)
-TEST(RemeshFeatures, UnsettledCubesComeBackValid) {
-  for (int n : {6, 8}) {
-    for (double alpha : {0.5, 0.2}) {
-      SCOPED_TRACE("grid " + std::to_string(n) + ", alpha " + std::to_string(alpha));
-      asm_mesh* m = grid_cube(n);
-      asm_params* p = params(alpha, 1);
-      EXPECT_EQ(asm_params_set_int(p, ASM_PARAM_MAX_PASSES, 40), ASM_OK);
-      const asm_status st = asm_restructure(m, p, nullptr);
-      EXPECT_TRUE(st == ASM_OK || st == ASM_E_NOT_CONVERGED) << asm_last_error();
-      const Measures out = measure(m);
-      EXPECT_GT(out.volume, 0.0);
-      EXPECT_LT(out.off_surface, 0.1);  // less than half a grid square off the cube
-      asm_params_destroy(p);
-      asm_mesh_destroy(m);
-    }
+// Where the passes do not settle (6 squares at alpha 0.5; and any case
+// under a pass cap) the mesh that comes back (ASM_E_NOT_CONVERGED: valid,
+// restructured) keeps the cube as exactly.
+TEST(RemeshFeatures, UnsettledCubesKeepTheirShapeToo) {
+  struct Case {
+    int n;
+    double alpha;
+    int passes;
+  };
+  for (const Case c : {Case{6, 0.5, 100}, Case{8, 0.2, 6}, Case{16, 0.5, 8}}) {
+    SCOPED_TRACE("grid " + std::to_string(c.n) + ", alpha " + std::to_string(c.alpha));
+    asm_mesh* m = grid_cube(c.n);
+    asm_params* p = params(c.alpha, 1);
+    EXPECT_EQ(asm_params_set_int(p, ASM_PARAM_MAX_PASSES, c.passes), ASM_OK);
+    const asm_status st = asm_restructure(m, p, nullptr);
+    EXPECT_TRUE(st == ASM_OK || st == ASM_E_NOT_CONVERGED) << asm_last_error();
+    const Measures out = measure(m);
+    expect_the_cube(out);
+    asm_params_destroy(p);
+    asm_mesh_destroy(m);
   }
 }
 
