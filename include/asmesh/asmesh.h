@@ -516,7 +516,12 @@ typedef struct asm_restructure_report {
  * Input with nodes of Nc < 5 or poor angles is repaired first. Fields are
  * interpolated at new nodes; ASM_FIELD_CONSERVED fields keep their surface
  * integral. Parameters: ALPHA, MAX_LENGTH, EPSILON, RELAX_STEP,
- * GAP_COEFFICIENT, MAX_PASSES, MAX_THREADS, MAX_VERTICES. report may be NULL;
+ * GAP_COEFFICIENT, MAX_PASSES, MAX_THREADS, MAX_VERTICES, FEATURES. With
+ * ASM_PARAM_FEATURES = 1 (experimental) the nodes the fits do not resolve
+ * (sharp edges, corners, cone points) and their neighbours stay where they
+ * are, and edges between them stay on the input's polyhedron: a CAD part
+ * keeps its edges and corners. Without it such input is refused (the
+ * message says so). report may be NULL;
  * it is written on success and on ASM_E_NOT_CONVERGED only. The velocities
  * asm_step keeps for its next warm start are interpolated to the new nodes.
  * The call repeats itself on its own output while a round adds and removes

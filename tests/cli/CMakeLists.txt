@@ -12,7 +12,8 @@ set(ASMESH_CLI_CASES
   simulate_usage simulate_errors simulate_taylor
   error_missing_file error_truncated error_bad_extension error_bad_subdivisions
   error_nonmanifold error_usage error_unwritable error_output_options)
-list(APPEND ASMESH_CLI_CASES remesh_sphere remesh_not_converged remesh_usage info_alpha)
+list(APPEND ASMESH_CLI_CASES remesh_sphere remesh_not_converged remesh_usage remesh_features
+     info_alpha)
 foreach(case ${ASMESH_CLI_CASES})
   add_test(NAME cli.${case} COMMAND bash ${_driver} ${case} $<TARGET_FILE:asmesh_cli>)
 endforeach()

@@ -774,6 +774,47 @@ case_remesh_not_converged() {
   check_json i.json "j['vertices'] == $(python3 -c 'import json; print(json.load(open("r.json"))["vertices"])')"
 }
 
+# A CAD-like input: the cube [-1, 1]^3 with 8 x 8 squares per face, each
+# split into two right triangles (written here by awk). With --features it
+# is restructured and keeps its edges and corners (volume 8 and area 24 to
+# round-off); without, it is refused with exit status 1, a message naming
+# the option, and no file written (docs/remesher.md, "Sharp features").
+write_grid_cube() {  # N OUT.obj
+  awk -v n="$1" 'function vid(x, y, z,   k) {
+      k = x "," y "," z
+      if (!(k in id)) { id[k] = ++nv; printf "v %.17g %.17g %.17g\n", -1 + 2 * x / n, -1 + 2 * y / n, -1 + 2 * z / n }
+      return id[k]
+    }
+    function at(axis, side, i, j,   p) {
+      p[axis] = side; p[(axis + 1) % 3] = i; p[(axis + 2) % 3] = j
+      return vid(p[0], p[1], p[2])
+    }
+    BEGIN {
+      for (axis = 0; axis < 3; ++axis) for (s = 0; s < 2; ++s) for (i = 0; i < n; ++i) for (j = 0; j < n; ++j) {
+        a = at(axis, s * n, i, j); b = at(axis, s * n, i + 1, j)
+        c = at(axis, s * n, i + 1, j + 1); d = at(axis, s * n, i, j + 1)
+        if (s) f = f sprintf("f %d %d %d\nf %d %d %d\n", a, b, c, a, c, d)
+        else f = f sprintf("f %d %d %d\nf %d %d %d\n", a, c, b, a, d, c)
+      }
+      printf "%s", f
+    }' > "$2"
+}
+
+case_remesh_features() {
+  write_grid_cube 8 cube.obj
+  info_json cube.obj c.json
+  check_json c.json 'j["vertices"] == 386 and abs(j["volume"] - 8) < 1e-12'
+  expect_ok "$bin" remesh cube.obj r.obj --alpha 0.3 --features --json
+  mv out.txt r.json
+  check_json r.json 'j["converged"] is True and j["vertices"] != 386'
+  info_json r.obj i.json
+  check_json i.json 'abs(j["volume"] - 8) < 1e-12 and abs(j["area"] - 24) < 1e-12'
+  expect_error 1 'ASM_PARAM_FEATURES' "$bin" remesh cube.obj r2.obj --alpha 0.3 --max-passes 10
+  [ ! -e r2.obj ] || fail "a refused remesh wrote r2.obj"
+  expect_ok "$bin" remesh --help
+  grep -q -- "--features" out.txt || fail "remesh --help: $(cat out.txt)"
+}
+
 case_remesh_usage() {
   expect_ok "$bin" sphere s2.ply --subdivisions 2
   expect_error 2 'alpha' "$bin" remesh s2.ply r.ply
