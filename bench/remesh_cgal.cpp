@@ -168,11 +168,17 @@ void run_case(const std::string& shape, int level, double nodes) {
   Params p = test::params(alpha);
   p.set(ASM_PARAM_MAX_THREADS, 0, ASM_PARAM_TYPE_INT);  // OMP_NUM_THREADS decides
 
+  // BENCH_VERIFY_PHASE2=1: phase 2's full check also after a verified
+  // phase 1 (RestructureTuning::verify_phase2_after_phase1; the engine
+  // before 2026-12-23), to measure what skipping it saves.
+  RestructureTuning tuning;
+  const char* v2 = std::getenv("BENCH_VERIFY_PHASE2");
+  tuning.verify_phase2_after_phase1 = v2 && std::atoi(v2) == 1;
   SurfaceMesh ours = input;
   RestructureReport r;
   Clock t0 = now();
   try {
-    r = restructure_stable(ours, p, {}, &r);
+    r = restructure_stable(ours, p, tuning, &r);
   } catch (const Error& e) {
     std::printf("asmesh: %s\n", e.what());
   }
@@ -182,7 +188,7 @@ void run_case(const std::string& shape, int level, double nodes) {
   RestructureReport r2;
   t0 = now();
   try {
-    r2 = restructure_stable(ours2, p, {}, &r2);
+    r2 = restructure_stable(ours2, p, tuning, &r2);
   } catch (const Error& e) {
     std::printf("asmesh again: %s\n", e.what());
   }

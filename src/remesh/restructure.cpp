@@ -403,9 +403,14 @@ RestructureReport restructure(SurfaceMesh& mesh, const Params& params,
     relax_scratch = ActiveRelaxScratch{};
     scratch.lock.assign(scratch.lock.size(), 0);
   };
+  // The next pass starts with every node on every list (act.touch_all above).
+  bool lists_full = true;
+  bool last_full = false;  // the last pass started so (a full check)
   auto pass_once = [&](bool verify) {
     ++rep.passes;
     if (verify) act.touch_all(work);
+    last_full = verify || lists_full;
+    lists_full = false;
     PassTrace tr;
     tr.pass = rep.passes;
     tr.phase = phase;
@@ -487,6 +492,10 @@ RestructureReport restructure(SurfaceMesh& mesh, const Params& params,
     phase1_quiet = pass_once(true);
     quiet_before = false;
   }
+  // Phase 1 ended with a full check that found nothing (its first pass on
+  // an equilibrated input -- a verifying round of asm_restructure, a time
+  // step's restructuring that has nothing to do -- or its verification).
+  const bool phase1_verified = phase1_quiet && last_full;
   rec.min_valence = 5;
   topo.reconnect = rec;
   phase = 2;
@@ -507,8 +516,16 @@ RestructureReport restructure(SurfaceMesh& mesh, const Params& params,
     act.touch_all(work);  // the clean-up's flips and removals are not tracked one by one
   }
   rep.seconds_cleanup = since(clock);
-  // Phase 2 gets the passes phase 1 left (at least one).
-  const std::int64_t phase2_left = std::max<std::int64_t>(1, max_passes - rep.passes);
+  // Phase 2 gets the passes phase 1 left (at least one), unless phase 1
+  // verified the mesh and the clean-up changed nothing: phase 2's stricter
+  // Nc >= 5 allows a subset of phase 1's flips and subtractions (its
+  // additions and relaxation are the same), so its full pass would find
+  // nothing either (it was run, and found nothing, in every measured case;
+  // docs/remesher.md, "Speed").
+  if (phase1_verified && cleanup_ops == 0 && !tuning.verify_phase2_after_phase1)
+    rep.converged = true;
+  const std::int64_t phase2_left =
+      rep.converged ? 0 : std::max<std::int64_t>(1, max_passes - rep.passes);
   // Convergence is declared only by a pass that started with every node on
   // every list (a full check of eq. 11, 12 and A.1) and changed nothing.
   bool verified = true;  // the clean-up put every node on every list

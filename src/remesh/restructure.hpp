@@ -67,6 +67,10 @@ struct RestructureTuning {
   /// End phase 1 with a verification pass too (PassTrace::verification;
   /// for the tests of the work lists: phase 2 always ends with one).
   bool verify_phase1 = false;
+  /// Run phase 2's full check even where phase 1 ended with one that found
+  /// nothing and the clean-up changed nothing (off: it cannot find anything;
+  /// on: for the tests that show that).
+  bool verify_phase2_after_phase1 = false;
   /// The final check of the output (restructure.cpp: finite, no degenerate
   /// or folded triangle, volumes positive and near the input's); off only
   /// to look at what a failing input would have given (tools, never the C API).

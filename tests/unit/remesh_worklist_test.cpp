@@ -28,11 +28,13 @@ struct Traced {
   std::vector<PassTrace> passes;
 };
 
-Traced run(SurfaceMesh& m, double alpha, int threads = 1, index_t reorder_min = 20000) {
+Traced run(SurfaceMesh& m, double alpha, int threads = 1, index_t reorder_min = 20000,
+           bool verify_phase1 = true, bool verify_phase2 = true) {
   Params p = test::params(alpha);
   p.set(ASM_PARAM_MAX_THREADS, threads, ASM_PARAM_TYPE_INT);
   RestructureTuning tuning;
-  tuning.verify_phase1 = true;
+  tuning.verify_phase1 = verify_phase1;
+  tuning.verify_phase2_after_phase1 = verify_phase2;
   tuning.reorder_min_nodes = reorder_min;
   Traced t;
   tuning.on_pass = [&](const PassTrace& pt) { t.passes.push_back(pt); };
@@ -80,6 +82,42 @@ TEST(RemeshWorkLists, VerificationFindsNothingLeft) {
     // It did renumber: the work went in another order, to another mesh.
     EXPECT_FALSE(m.vertex_count() == plain.vertex_count() && m.position(0) == plain.position(0));
   }
+}
+
+// A call on an equilibrated mesh (a verifying round of asm_restructure, a
+// time step with nothing to do) ends phase 1 with a full check that finds
+// nothing; then phase 2's full check, which the default skips, finds
+// nothing either, and skipping it gives the same mesh, bit for bit.
+TEST(RemeshWorkLists, PhaseTwoCheckAfterAVerifiedPhaseOneFindsNothing) {
+  struct Input {
+    const char* what;
+    SurfaceMesh mesh;
+  };
+  int exercised = 0;
+  for (Input& in :
+       std::vector<Input>{{"sphere 3", make_sphere(3, 1.0, Vec3::Zero())},
+                          {"ellipsoid 1:1:2", make_ellipsoid(3, Vec3(1, 1, 2), Vec3::Zero())}}) {
+    SCOPED_TRACE(in.what);
+    run(in.mesh, 0.2);  // equilibrate
+    SurfaceMesh checked = in.mesh, skipped = in.mesh;
+    const Traced a = run(checked, 0.2, 1, 20000, false, true);
+    const Traced b = run(skipped, 0.2, 1, 20000, false, false);
+    ASSERT_TRUE(a.report.converged && b.report.converged);
+    ASSERT_GE(a.passes.size(), 2u);
+    const PassTrace& first = a.passes.front();
+    if (first.added + first.removed + first.flips != 0) continue;
+    ++exercised;
+    // Phase 1's first pass was the full check and found nothing: phase 2's
+    // check (the last pass) finds nothing as well.
+    const PassTrace& last = a.passes.back();
+    EXPECT_EQ(last.phase, 2);
+    EXPECT_EQ(last.relax_steps + last.flips + last.added + last.removed, 0);
+    EXPECT_EQ(b.passes.size(), a.passes.size() - 1);
+    ASSERT_EQ(checked.vertex_count(), skipped.vertex_count());
+    for (index_t v = 0; v < checked.vertex_slots(); ++v)
+      EXPECT_EQ(checked.position(v), skipped.position(v));
+  }
+  EXPECT_EQ(exercised, 2);  // both inputs were equilibrated by the first call
 }
 
 TEST(RemeshWorkLists, SameMeshForOneAndTwoThreads) {
