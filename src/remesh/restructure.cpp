@@ -559,19 +559,21 @@ RestructureReport restructure(SurfaceMesh& mesh, const Params& params,
     if (!problem.empty()) {
       const long against = faces_against_fits(frozen);
       std::string why;
+      // (Sharp edges and corners are one such input: ASM_PARAM_FEATURES.)
+      const char* hint =
+          features ? "" : ", or set ASM_PARAM_FEATURES = 1 if it has sharp edges or corners";
       if (against > 0)
         why = "the input does not resolve its own surface (" + std::to_string(against) +
               " of its triangles face against the local surface fits at their corners): refine "
-              "it; ";
+              "it" +
+              hint + "; ";
       else if (const Unresolved u = unresolved_nodes(frozen); u.count > 0) {
         std::ostringstream os;
         os << std::setprecision(3) << "the input does not resolve its own surface (" << u.count
            << " of its nodes have edges longer than their fitted radius of curvature or fits "
               "turned against their triangles, up to "
            << u.worst_kh << " times the radius at input node "
-           << kept[static_cast<std::size_t>(u.worst_node)] << "): refine it"
-           << (features ? "" : ", or set ASM_PARAM_FEATURES = 1 if it has sharp edges or corners")
-           << "; ";
+           << kept[static_cast<std::size_t>(u.worst_node)] << "): refine it" << hint << "; ";
         why = os.str();
       }
       fail(ASM_E_INVALID_MESH, "restructuring this mesh failed: ", problem, " after ", rep.passes,
