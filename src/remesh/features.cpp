@@ -7,6 +7,7 @@
 #include <queue>
 #include <utility>
 
+#include "core/error.hpp"
 #include "remesh/length_scale.hpp"
 
 namespace asmesh {
@@ -71,6 +72,31 @@ Unresolved unresolved_nodes(const FrozenSurface& frozen) {
       }
   }
   return u;
+}
+
+void refuse_unresolved_surfaces(const SurfaceMesh& mesh, const Unresolved& u,
+                                const std::vector<index_t>& input_id) {
+  const index_t ns = mesh.surface_count();
+  std::vector<long> total(static_cast<std::size_t>(ns), 0), bad(static_cast<std::size_t>(ns), 0);
+  std::vector<index_t> example(static_cast<std::size_t>(ns), kInvalid);
+  for (index_t v = 0; v < mesh.vertex_slots(); ++v) {
+    if (mesh.vertex_deleted(v)) continue;
+    const std::size_t s = static_cast<std::size_t>(mesh.surface_of(v));
+    ++total[s];
+    if (u.flag[v]) {
+      ++bad[s];
+      if (example[s] == kInvalid) example[s] = v;
+    }
+  }
+  for (std::size_t s = 0; s < total.size(); ++s)
+    if (static_cast<double>(bad[s]) > kMaxUnresolved * static_cast<double>(total[s]))
+      fail(ASM_E_INVALID_MESH, "restructuring this mesh failed: surface ", s, ": ", bad[s],
+           " of its ", total[s], " nodes (input node ",
+           input_id[static_cast<std::size_t>(example[s])],
+           " among them) have edges longer than their fitted radius of curvature, fits turned "
+           "against their triangles or sharp edges: that is not a smooth surface with sharp "
+           "features but one too coarse for its own curvature; refine it; the mesh is "
+           "unchanged");
 }
 
 std::vector<std::uint8_t> kept_band(const SurfaceMesh& mesh,

@@ -40,6 +40,17 @@ struct Unresolved {
 /// The criterion of the header comment on every live frozen node.
 Unresolved unresolved_nodes(const FrozenSurface& frozen);
 
+/// Sharp features are lines and points: where more than kMaxUnresolved of
+/// a surface's nodes are unresolved, the input is not a smooth surface with
+/// features but one too coarse for its own curvature (the 1:1:4 ellipsoid
+/// from 42 nodes: all of them), which keeping would hand back unchanged.
+/// Throws Error(ASM_E_INVALID_MESH) saying so ("refine it"), naming the
+/// surface and an unresolved input node (`input_id`: frozen vertex -> input
+/// vertex).
+constexpr double kMaxUnresolved = 0.5;
+void refuse_unresolved_surfaces(const SurfaceMesh& mesh, const Unresolved& u,
+                                const std::vector<index_t>& input_id);
+
 /// The nodes kept in place: the flagged ones and their neighbours. (With
 /// the flagged ones alone, relaxed nodes next to a sharp edge slid over it
 /// onto the edge itself: on the other side of a ridge of the polyhedron

@@ -276,6 +276,7 @@ RestructureReport restructure(SurfaceMesh& mesh, const Params& params,
   Unresolved unresolved;
   if (features) {
     unresolved = unresolved_nodes(frozen);
+    refuse_unresolved_surfaces(frozen.mesh(), unresolved, kept);
     if (unresolved.count > 0) frozen.set_polyhedral(unresolved.flag, unresolved.mean_edge);
     rep.kept_nodes = unresolved.count;
   }

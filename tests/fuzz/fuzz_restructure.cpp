@@ -218,6 +218,9 @@ asm_params* params_from(Input& in) {
       asm_params_set_double(p, ASM_PARAM_EPSILON, b4 & 1 ? 0.05 : 0.2),
       asm_params_set_double(p, ASM_PARAM_RELAX_STEP, b4 & 2 ? 0.25 : 0.1),
       asm_params_set_double(p, ASM_PARAM_MAX_LENGTH, b4 & 4 ? 0.3 + (b4 >> 3) / 8.0 : 0.0),
+      // (A bit of b1 that MAX_PASSES leaves: inputs found before it keep
+      // their decoding where it is clear.)
+      asm_params_set_int(p, ASM_PARAM_FEATURES, (b1 >> 2) & 1),
   };
   for (asm_status s : st)
     if (s != ASM_OK) fuzz::fuzz_fail("setting a parameter within its bounds failed", s);
@@ -259,9 +262,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (const char* dump = std::getenv("ASMESH_FUZZ_DUMP"))
     asm_mesh_write(m, dump, ASM_FORMAT_AUTO, nullptr);
   if (verbose) {
-    const int32_t keys[] = {ASM_PARAM_MAX_PASSES,   ASM_PARAM_ALPHA,      ASM_PARAM_GAP_COEFFICIENT,
-                            ASM_PARAM_EPSILON,      ASM_PARAM_RELAX_STEP, ASM_PARAM_MAX_LENGTH,
-                            ASM_PARAM_MAX_VERTICES, ASM_PARAM_MAX_THREADS};
+    const int32_t keys[] = {
+        ASM_PARAM_MAX_PASSES,   ASM_PARAM_ALPHA,       ASM_PARAM_GAP_COEFFICIENT,
+        ASM_PARAM_EPSILON,      ASM_PARAM_RELAX_STEP,  ASM_PARAM_MAX_LENGTH,
+        ASM_PARAM_MAX_VERTICES, ASM_PARAM_MAX_THREADS, ASM_PARAM_FEATURES};
     std::fprintf(stderr, "params:");
     for (int32_t key : keys) {
       int32_t type = 0;

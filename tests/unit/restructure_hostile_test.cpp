@@ -35,6 +35,7 @@ struct Case {
   // restructuring is refused by its final check (ASM_E_INVALID_MESH,
   // "restructuring this mesh failed: ..., the mesh is unchanged").
   bool restructures;
+  int features = 0;  // ASM_PARAM_FEATURES
 };
 
 // The parameters the harness decoded from each .bin (params_from() in
@@ -68,6 +69,11 @@ const Case kCases[] = {
     // triangle facing against its corners' stars, though within 78 degrees
     // of the (blended) surface normals there: refused.
     {"folded_icosahedron", 3, 0.2, 0.0, 0.2, 0.25, 0.0, false},
+    // A perturbed star of 12 nodes with ASM_PARAM_FEATURES: 9 of them
+    // unresolved, so every node was kept and the input came back unchanged
+    // as ASM_OK, a triangle facing against the fits at its three corners.
+    // More than half a surface unresolved is refused now (remesh/features.hpp).
+    {"kept_star12", 4, 1.0, 3.9375, 0.05, 0.25, 4.175, false, 1},
 };
 
 struct Arrays {
@@ -160,6 +166,7 @@ Outcome check_contract(const Case& c, int passes, double gap) {
   EXPECT_EQ(asm_params_set_double(p, ASM_PARAM_EPSILON, c.epsilon), ASM_OK);
   EXPECT_EQ(asm_params_set_double(p, ASM_PARAM_RELAX_STEP, c.step), ASM_OK);
   EXPECT_EQ(asm_params_set_double(p, ASM_PARAM_MAX_LENGTH, c.max_length), ASM_OK);
+  EXPECT_EQ(asm_params_set_int(p, ASM_PARAM_FEATURES, c.features), ASM_OK);
 
   const Arrays before = arrays_of(m);
   const std::vector<double> vin = volumes(m);
