@@ -130,6 +130,7 @@ module asmesh_c
     real(c_double) :: max_speed = 0
     real(c_double) :: target_nodes = 0
     real(c_double) :: seconds = 0
+    integer(c_int64_t) :: kept_nodes = 0
   end type asm_restructure_report
 
   !> Mesh quality of asm_mesh_quality; valence(k + 1) counts nodes of Nc = k.

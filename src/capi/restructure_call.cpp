@@ -237,6 +237,7 @@ void fill_restructure_report(asm_restructure_report* out, const RestructureRepor
   full.max_speed = r.max_speed;
   full.target_nodes = r.target_nodes_out;
   full.seconds = r.seconds;
+  full.kept_nodes = r.kept_nodes;
   std::memcpy(out, &full, std::min(out->struct_size, sizeof full));
 }
 

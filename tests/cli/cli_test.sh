@@ -715,7 +715,7 @@ sys.exit(a["area"] != b["area"] or a["volume"] != b["volume"])' ||
 remesh_keys='["vertices", "triangles", "seconds", "passes", "nodes_in", "nodes_added",
   "nodes_removed", "flips", "energy", "energy_before", "edge_ratio_mean", "edge_ratio_std",
   "edge_ratio_min", "edge_ratio_max", "min_angle_deg", "max_angle_deg", "valence",
-  "target_nodes", "converged", "alpha", "max_tension", "max_speed"]'
+  "target_nodes", "converged", "alpha", "max_tension", "max_speed", "kept_nodes"]'
 
 # Sphere level 3 at alpha 0.3: the paper's 162 nodes (Sec. 3) within 5 %; the
 # report adds up; `info --alpha` on the written file measures the same mesh
@@ -728,6 +728,7 @@ case_remesh_sphere() {
   mv out.txt r.json
   check_json r.json "all(k in j for k in $remesh_keys)"
   check_json r.json 'j["converged"] is True and abs(j["vertices"] - 162) <= 0.05 * 162'
+  check_json r.json 'j["kept_nodes"] == 0'
   check_json r.json 'j["nodes_in"] == 642 and j["nodes_in"] + j["nodes_added"] - j["nodes_removed"] == j["vertices"]'
   check_json r.json 'j["triangles"] == 2 * j["vertices"] - 4 and j["passes"] >= 1 and j["seconds"] >= 0'
   check_json r.json 'sum(j["valence"].values()) == j["vertices"] and min(int(k) for k in j["valence"]) >= 5'
@@ -806,7 +807,7 @@ case_remesh_features() {
   check_json c.json 'j["vertices"] == 386 and abs(j["volume"] - 8) < 1e-12'
   expect_ok "$bin" remesh cube.obj r.obj --alpha 0.3 --features --json
   mv out.txt r.json
-  check_json r.json 'j["converged"] is True and j["vertices"] != 386'
+  check_json r.json 'j["converged"] is True and j["vertices"] != 386 and j["kept_nodes"] == 92'
   info_json r.obj i.json
   check_json i.json 'abs(j["volume"] - 8) < 1e-12 and abs(j["area"] - 24) < 1e-12'
   expect_error 1 'ASM_PARAM_FEATURES' "$bin" remesh cube.obj r2.obj --alpha 0.3 --max-passes 10

@@ -132,6 +132,7 @@ TEST(RemeshFeatures, CubeKeepsItsEdgesAndCorners) {
     const Measures out = measure(m);
     EXPECT_NE(out.nodes, in.nodes);  // it was restructured
     EXPECT_GT(r.nodes_added + r.nodes_removed, 0);
+    EXPECT_GE(r.kept_nodes, 12 * (c.n - 1) + 8);  // at least the edges' and corners' nodes
     expect_the_cube(out);
     asm_params_destroy(p);
     asm_mesh_destroy(m);

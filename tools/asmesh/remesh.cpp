@@ -114,6 +114,7 @@ void run(const RemeshOptions& o) {
   j["energy_before"] = r.energy_before;
   j["max_tension"] = r.max_tension;
   j["max_speed"] = r.max_speed;
+  j["kept_nodes"] = r.kept_nodes;
   add_quality_keys(j, q, o.alpha);
   j["min_angle_deg"] = q.min_angle_deg;
   j["max_angle_deg"] = q.max_angle_deg;

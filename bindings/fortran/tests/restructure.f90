@@ -132,7 +132,8 @@ contains
       offset(b, c_loc(r%nodes_added)), offset(b, c_loc(r%nodes_removed)), offset(b, c_loc(r%flips)), &
       offset(b, c_loc(r%relax_iterations)), offset(b, c_loc(r%passes)), offset(b, c_loc(r%converged)), &
       offset(b, c_loc(r%energy_before)), offset(b, c_loc(r%energy_after)), offset(b, c_loc(r%max_tension)), &
-      offset(b, c_loc(r%max_speed)), offset(b, c_loc(r%target_nodes)), offset(b, c_loc(r%seconds))])
+      offset(b, c_loc(r%max_speed)), offset(b, c_loc(r%target_nodes)), offset(b, c_loc(r%seconds)), &
+      offset(b, c_loc(r%kept_nodes))])
     b = c_loc(q)
     call check_layout(2, 'asm_quality', c_sizeof(q), [ &
       offset(b, c_loc(q%struct_size)), offset(b, c_loc(q%vertices)), offset(b, c_loc(q%triangles)), &

@@ -28,7 +28,7 @@ size_t asmref_layout(int32_t which, size_t *size, size_t *offsets, size_t cap) {
           FIELD(asm_restructure_report, converged), FIELD(asm_restructure_report, energy_before),
           FIELD(asm_restructure_report, energy_after), FIELD(asm_restructure_report, max_tension),
           FIELD(asm_restructure_report, max_speed), FIELD(asm_restructure_report, target_nodes),
-          FIELD(asm_restructure_report, seconds)};
+          FIELD(asm_restructure_report, seconds), FIELD(asm_restructure_report, kept_nodes)};
       n = sizeof o / sizeof o[0];
       memcpy(off, o, sizeof o);
       *size = sizeof(asm_restructure_report);

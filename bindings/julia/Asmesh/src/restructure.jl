@@ -22,7 +22,8 @@ Report of [`restructure!`](@ref): the C struct `asm_restructure_report`,
 field for field (`nodes_in`, `nodes_out`, `nodes_added`, `nodes_removed`,
 `flips`, `relax_iterations`, `passes`, `converged` (1 or 0),
 `energy_before`, `energy_after`, `max_tension`, `max_speed`,
-`target_nodes`, `seconds`).
+`target_nodes`, `seconds`, `kept_nodes`: input nodes kept as sharp features
+with `features = 1`, their neighbours kept too).
 """
 struct RestructureReport
     struct_size::Csize_t
@@ -40,6 +41,7 @@ struct RestructureReport
     max_speed::Float64
     target_nodes::Float64
     seconds::Float64
+    kept_nodes::Int64
 end
 
 """

@@ -806,9 +806,12 @@ end
     ccall(raw(:asm_mesh_destroy), Cvoid, (Ptr{Cvoid},), cm)
     @test vertex_count(m) == nv[]
     @test reinterpret(UInt64, vec(vertices(m))) == reinterpret(UInt64, vec(xyz))
-    # The report: the same bytes as C wrote, up to the wall-clock seconds.
-    k = fieldoffset(RestructureReport, fieldcount(RestructureReport))
+    # The report: the same bytes as C wrote, but for the wall-clock seconds.
+    i = findfirst(==(:seconds), fieldnames(RestructureReport))
+    k = Int(fieldoffset(RestructureReport, i))
+    n = sizeof(RestructureReport)
     @test bytes(r)[1:k] == buf[1:k]
+    @test bytes(r)[k+9:n] == buf[k+9:n]
     @test all(iszero, buf[sizeof(RestructureReport)+1:end])   # C wrote no more than struct_size
     @test r.nodes_in == 642 && r.nodes_out == nv[] < 642 && r.passes >= 1
 end

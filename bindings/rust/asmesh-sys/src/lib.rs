@@ -161,6 +161,7 @@ pub struct asm_restructure_report {
     pub max_speed: f64,
     pub target_nodes: f64,
     pub seconds: f64,
+    pub kept_nodes: i64,
 }
 
 /// Mesh quality of `asm_mesh_quality`.

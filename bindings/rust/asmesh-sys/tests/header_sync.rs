@@ -151,7 +151,7 @@ fn report_struct_sizes() {
             unsafe { std::ptr::addr_of!((*base).$f) as usize - base as usize }
         }};
     }
-    assert_eq!(size_of::<asm_restructure_report>(), 8 + 6 * 8 + 2 * 4 + 6 * 8);
+    assert_eq!(size_of::<asm_restructure_report>(), 8 + 6 * 8 + 2 * 4 + 6 * 8 + 8);
     assert_eq!(offset_of!(asm_restructure_report, passes), 56);
     assert_eq!(offset_of!(asm_restructure_report, energy_before), 64);
     assert_eq!(size_of::<asm_quality>(), 8 + 2 * 8 + 8 * 8 + ASM_VALENCE_BINS * 8);

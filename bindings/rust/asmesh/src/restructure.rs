@@ -163,6 +163,9 @@ pub struct RestructureReport {
     pub target_nodes: f64,
     /// Wall-clock time of the call.
     pub seconds: f64,
+    /// Input nodes kept as sharp features (`Param::FEATURES`; their
+    /// neighbours are kept too), in the last round.
+    pub kept_nodes: usize,
 }
 
 fn count(v: i64) -> usize {
@@ -186,6 +189,7 @@ impl From<&sys::asm_restructure_report> for RestructureReport {
             max_speed: r.max_speed,
             target_nodes: r.target_nodes,
             seconds: r.seconds,
+            kept_nodes: count(r.kept_nodes),
         }
     }
 }
