@@ -505,7 +505,7 @@ typedef struct asm_restructure_report {
   double max_speed;         /**< max relaxation speed |xdot| of eq. (11) at the end */
   double target_nodes;      /**< integral of rho0 over the output (eq. 14; rho0 of the input's surface) */
   double seconds;           /**< wall-clock time of the call */
-  int64_t kept_nodes;       /**< input nodes kept as sharp features (ASM_PARAM_FEATURES; their neighbours are kept too), last round */
+  int64_t kept_nodes;       /**< nodes kept as sharp features (ASM_PARAM_FEATURES), last round */
 } asm_restructure_report;
 
 /**
