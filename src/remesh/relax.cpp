@@ -53,16 +53,25 @@ Vec3 node_velocity(const SurfaceMesh& mesh, const NodeState& state, const Target
   });
   const double cap = kCompressionCap * lsum / nc;
   Vec3 f = Vec3::Zero();
+  double stiff = 0;  // half the trace of the tangent stiffness of the springs
+  bool by_kept = false;
   mesh.for_each_outgoing(v, [&](index_t h) {
     const index_t w = mesh.to(h);
+    by_kept = by_kept || state.is_pinned(w);
     const Vec3 e = mesh.position(w) - x;
     const double l = e.norm();
     const double l0 = std::min(t.edge(v, w), cap);
-    if (l > 0 && l0 > 0) f += e * ((l - l0) / (l0 * l));  // e_hat * gamma / l0, eq. (9)
+    if (l > 0 && l0 > 0) {
+      f += e * ((l - l0) / (l0 * l));  // e_hat * gamma / l0, eq. (9)
+      stiff += 0.5 / l0 + 0.5 * std::max(0.0, l - l0) / (l0 * l);
+    }
   });
   if (scale) {
     scale->length = std::min(t.l0p[v], cap);
     scale->max_move = kMaxMove * lmin;
+    // (Only next to kept nodes, where it was needed: elsewhere the step is
+    // the paper's, and stars stay below the limit but in bulk refinement.)
+    scale->stiffness = by_kept ? stiff : 0.0;
   }
   const Vec3& n = state.normal[v];
   return f - n * n.dot(f);  // P = I - n n

@@ -66,6 +66,8 @@ struct RelaxResult {
 constexpr double kCompressionCap = 1.3;
 /// The step limit above.
 constexpr double kMaxMove = 0.3;
+/// StepScale::move(): the largest dt * length * stiffness stepped in full.
+constexpr double kStableStep = 1.8;
 /// relax_active(): a node that took the last step keeps stepping while its
 /// speed is at least kSettle * epsilon (hysteresis: it settles below eq. 11's
 /// bound instead of stopping right at it).
@@ -73,12 +75,22 @@ constexpr double kSettle = 0.5;
 
 /// What a node needs for its step besides its velocity.
 struct StepScale {
-  double length = 0;    ///< l0'(v), capped: the step is dt * length * xdot
-  double max_move = 0;  ///< kMaxMove * shortest edge
+  double length = 0;     ///< l0'(v), capped: the step is dt * length * xdot
+  double max_move = 0;   ///< kMaxMove * shortest edge
+  double stiffness = 0;  ///< estimate of d|xdot| / d|x| at the node (see move())
   /// The displacement for velocity u over step dt, limited to max_move; none
   /// where it is not finite (a velocity of a diverged or collapsed star).
+  /// Heun's step is stable for dt * length * stiffness up to 2; a node
+  /// next to kept nodes (remesh/features.hpp) whose star is stiffer (many
+  /// stretched springs: a node of Nc 13 left among kept nodes, which
+  /// oscillated at |xdot| 1.2-3 for 90 passes) steps by kStableStep /
+  /// (dt * length * stiffness) of its step. Elsewhere stiffness is 0 (no
+  /// limit): ordinary stars stay below it (Nc 6 at rest: 0.75), and the few
+  /// stretched ones of bulk refinement converge without it.
   Vec3 move(double dt, const Vec3& u) const {
     Vec3 d = dt * length * u;
+    const double z = dt * length * stiffness;
+    if (z > kStableStep) d *= kStableStep / z;
     const double n = d.norm();
     if (n <= max_move) return d;
     return std::isfinite(n) && max_move > 0 ? Vec3(d * (max_move / n)) : Vec3::Zero();

@@ -71,7 +71,7 @@ long repair_valence(SurfaceMesh& mesh, bool keep_shape) {
       const int nc = mesh.valence(v);
       if (nc >= 5) continue;
       if (nc == 3) {
-        if (keep_shape && !flat_star(mesh, v, sweep >= 5)) continue;
+        if (keep_shape && !flat_star(mesh, v, sweep >= 5) && sweep < 18) continue;
         mesh.one_ring(v, ring);
         if (mesh.remove_vertex(v, {{{ring[0], ring[1], ring[2]}}})) ++changed;
         continue;
@@ -83,14 +83,15 @@ long repair_valence(SurfaceMesh& mesh, bool keep_shape) {
         const index_t link = SurfaceMesh::next(h);
         const int m = std::min(mesh.valence(mesh.from(link)), mesh.valence(mesh.to(link)));
         if (m > best_val && mesh.can_flip(link) && sane_flip(mesh, link) &&
-            (!keep_shape || flat_pair(mesh, link) || (sweep >= 5 && smooth_pair(mesh, link)))) {
+            (!keep_shape || flat_pair(mesh, link) || (sweep >= 5 && smooth_pair(mesh, link)) ||
+             sweep >= 15)) {
           best_val = m;
           best = link;
         }
       });
       if (best != kInvalid && mesh.flip(best)) {
         ++changed;
-      } else if (sweep >= 10 && (!keep_shape || flat_star(mesh, v, sweep >= 15))) {
+      } else if (sweep >= 10 && (!keep_shape || flat_star(mesh, v, sweep >= 15) || sweep >= 18)) {
         // No flip helps: remove the node (its ring nodes lose one neighbour
         // and are treated in the next sweep).
         mesh.one_ring(v, ring);
@@ -106,7 +107,7 @@ long repair_valence(SurfaceMesh& mesh, bool keep_shape) {
       mesh.compact();
       return ops;
     }
-    if (changed == 0 && sweep >= 10) break;
+    if (changed == 0 && sweep >= (keep_shape ? 18 : 10)) break;  // (keep_shape: its last resorts)
   }
   for (index_t v = 0; v < mesh.vertex_slots(); ++v)
     if (!mesh.vertex_deleted(v) && mesh.valence(v) < 5)

@@ -21,7 +21,9 @@ namespace asmesh {
 /// come first, so that a flat piece of the polyhedron stays as it is;
 /// where those do not suffice (a cone point: nothing is flat) flips and
 /// removals follow that cross no sharp edge (triangles turning by more than
-/// 60 degrees).
+/// 60 degrees), and in the last sweeps any flip or removal (a kept node of
+/// Nc 4 on a later round's bumpy sphere had no other: refusing was worse
+/// than changing the polyhedron at one node).
 long repair_valence(SurfaceMesh& mesh, bool keep_shape = false);
 
 }  // namespace asmesh

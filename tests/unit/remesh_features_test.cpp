@@ -112,16 +112,16 @@ asm_params* params(double alpha, int features) {
   return p;
 }
 
-// The grid cubes of 6, 8 and 16 squares per edge at alpha 0.5 to 0.1 keep
-// their edges and corners exactly; all but one (6 squares at 0.5) converge
-// (docs/remesher.md, "Sharp features", has the table).
+// The grid cubes of 6, 8 and 16 squares per edge at alpha 0.5 to 0.1
+// converge and keep their edges and corners exactly (docs/remesher.md,
+// "Sharp features", has the table).
 TEST(RemeshFeatures, CubeKeepsItsEdgesAndCorners) {
   struct Case {
     int n;
     double alpha;
   };
   for (const Case c : {Case{8, 0.3}, Case{8, 0.5}, Case{8, 0.1}, Case{6, 0.3}, Case{6, 0.2},
-                       Case{16, 0.3}, Case{16, 0.1}}) {
+                       Case{6, 0.5}, Case{16, 0.3}, Case{16, 0.1}}) {
     SCOPED_TRACE("grid " + std::to_string(c.n) + ", alpha " + std::to_string(c.alpha));
     asm_mesh* m = grid_cube(c.n);
     const Measures in = measure(m);
@@ -139,16 +139,15 @@ TEST(RemeshFeatures, CubeKeepsItsEdgesAndCorners) {
   }
 }
 
-// Where the passes do not settle (6 squares at alpha 0.5; and any case
-// under a pass cap) the mesh that comes back (ASM_E_NOT_CONVERGED: valid,
+// Under a pass cap the mesh that comes back (ASM_E_NOT_CONVERGED: valid,
 // restructured) keeps the cube as exactly.
-TEST(RemeshFeatures, UnsettledCubesKeepTheirShapeToo) {
+TEST(RemeshFeatures, CappedCubesKeepTheirShapeToo) {
   struct Case {
     int n;
     double alpha;
     int passes;
   };
-  for (const Case c : {Case{6, 0.5, 100}, Case{8, 0.2, 6}, Case{16, 0.5, 8}}) {
+  for (const Case c : {Case{6, 0.5, 4}, Case{8, 0.2, 6}, Case{16, 0.5, 8}}) {
     SCOPED_TRACE("grid " + std::to_string(c.n) + ", alpha " + std::to_string(c.alpha));
     asm_mesh* m = grid_cube(c.n);
     asm_params* p = params(c.alpha, 1);
