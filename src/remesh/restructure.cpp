@@ -188,6 +188,41 @@ std::string output_problem(const SurfaceMesh& work, const FrozenSurface& frozen,
   return os.str();
 }
 
+// An unequilibrated result (the pass cap reached) is also checked against
+// its own surface fits, the ones asm_mesh_geometry reports: a triangle
+// facing against the fitted normals at all three of its corners is folded,
+// though it may face along the input's fits (docs/reliability.md, fuzz
+// finding 9: two 12-node spheres at one pass). A converged result is not
+// refitted (the cost of a round's setup, on every time step).
+std::string own_fit_problem(const SurfaceMesh& work) {
+  const VertexGeometry g = compute_vertex_geometry(work, surface_geometry());
+  // (Where a node's fit is unusable asm_mesh_geometry reports its
+  // area-weighted normal: so does this check.)
+  auto normal = [&](index_t v) {
+    return g.status[v] == FitStatus::kOk || g.status[v] == FitStatus::kNotConverged
+               ? g.normal[v]
+               : area_weighted_normal(work, v);
+  };
+  long folded = 0;
+  index_t first = kInvalid;
+  for (index_t f = 0; f < work.face_slots(); ++f) {
+    if (work.face_deleted(f)) continue;
+    const Vec3 a = work.face_area_vector(f);
+    bool against = true;
+    for (int k = 0; k < 3 && against; ++k) {
+      const index_t c = work.corner(f, k);
+      against = !(a.dot(normal(c)) > 0);
+    }
+    if (against && folded++ == 0) first = work.corner(f, 0);
+  }
+  if (folded == 0) return "";
+  std::ostringstream os;
+  os << folded << " of its " << work.face_count()
+     << " triangles face against its own surface fits at all three corners (the first at node "
+     << first << ")";
+  return os.str();
+}
+
 // Triangles of the (repaired) input facing against the fitted normal at one
 // of their corners: an input that does not resolve its own surface.
 long faces_against_fits(const FrozenSurface& frozen) {
@@ -556,7 +591,8 @@ RestructureReport restructure(SurfaceMesh& mesh, const Params& params,
   // restructuring (coarse, distorted stars; found by fuzzing) could fold or
   // turn it inside out; the mesh is then left as it was (docs/reliability.md).
   if (tuning.check_output) {
-    const std::string problem = output_problem(work, frozen, state);
+    std::string problem = output_problem(work, frozen, state);
+    if (problem.empty() && !rep.converged) problem = own_fit_problem(work);
     if (!problem.empty()) {
       const long against = faces_against_fits(frozen);
       std::string why;

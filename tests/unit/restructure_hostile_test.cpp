@@ -74,6 +74,12 @@ const Case kCases[] = {
     // as ASM_OK, a triangle facing against the fits at its three corners.
     // More than half a surface unresolved is refused now (remesh/features.hpp).
     {"kept_star12", 4, 1.0, 3.9375, 0.05, 0.25, 4.175, false, 1},
+    // Two 12-node spheres at one pass with the gap length scale: returned
+    // ASM_E_NOT_CONVERGED with a triangle facing against the output's own
+    // fits at all three corners (the final check tested the input's fits
+    // only). An unconverged result is now checked against its own fits; the
+    // offending round is refused and the round before it stands.
+    {"two_spheres12_folded", 1, 0.21568627450980393, 0.375, 0.05, 0.1, 0.0, true},
 };
 
 struct Arrays {
