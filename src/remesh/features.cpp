@@ -16,10 +16,6 @@ namespace {
 
 // A fitted normal more than 60 degrees off its star's area-weighted normal.
 constexpr double kTurnedCos = 0.5;
-// An edge whose two triangles turn by more than 60 degrees: a sharp edge.
-// (On a smooth surface meshed to kappa h <= 1 adjacent triangles turn by
-// about kappa h radians, at most 57 degrees; a cube's edges turn by 90.)
-constexpr double kSharpCos = 0.5;
 
 }  // namespace
 
@@ -61,10 +57,9 @@ Unresolved unresolved_nodes(const FrozenSurface& frozen) {
     if (m.face_deleted(SurfaceMesh::face_of(h))) continue;
     const index_t a = m.from(h), b = m.to(h);
     if (a > b) continue;  // each edge once
-    const Vec3 na = m.face_area_vector(SurfaceMesh::face_of(h));
-    const Vec3 nb = m.face_area_vector(SurfaceMesh::face_of(m.opposite(h)));
-    const double nn = na.norm() * nb.norm();
-    if (!(nn > 0) || na.dot(nb) > kSharpCos * nn) continue;
+    if (!sharp_between(m.face_area_vector(SurfaceMesh::face_of(h)),
+                       m.face_area_vector(SurfaceMesh::face_of(m.opposite(h)))))
+      continue;
     for (const index_t v : {a, b})
       if (!u.flag[v]) {
         u.flag[v] = 1;
@@ -137,7 +132,7 @@ void grade_from_kept(const SurfaceMesh& mesh, const std::vector<std::uint8_t>& b
   for (index_t v = 0; v < n; ++v)
     if (!mesh.vertex_deleted(v) && bound[v] < L[v]) {
       L[v] = bound[v];
-      rho0[v] = kC0 / (alpha * alpha * L[v] * L[v]);  // eq. (14)
+      rho0[v] = optimal_density(alpha, L[v]);  // eq. (14)
     }
 }
 

@@ -28,6 +28,20 @@
 
 namespace asmesh {
 
+/// The two triangles with area vectors a and b lie in one plane (to
+/// round-off): parts of one flat piece of a polyhedron.
+inline bool coplanar(const Vec3& a, const Vec3& b) {
+  return a.cross(b).norm() <= 1e-9 * a.norm() * b.norm();
+}
+/// The two triangles with area vectors a and b turn by more than 60 degrees
+/// at their common edge: a sharp edge. (On a smooth surface meshed to
+/// kappa h <= 1 adjacent triangles turn by about kappa h radians, at most
+/// 57 degrees; a cube's edges turn by 90.) False for a degenerate triangle.
+inline bool sharp_between(const Vec3& a, const Vec3& b) {
+  const double nn = a.norm() * b.norm();
+  return nn > 0 && !(a.dot(b) > 0.5 * nn);
+}
+
 /// What unresolved_nodes() found.
 struct Unresolved {
   std::vector<std::uint8_t> flag;  ///< per frozen vertex slot: 1 = unresolved

@@ -137,7 +137,7 @@ LengthScale compute_length_scale(const FrozenSurface& frozen, const LengthScaleO
       L = best;
     }
     out.L[v] = L;
-    out.rho0[v] = kC0 / (opt.alpha * opt.alpha * L * L);  // eq. (14)
+    out.rho0[v] = optimal_density(opt.alpha, L);  // eq. (14)
   });
   errors.rethrow();
   return out;

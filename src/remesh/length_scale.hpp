@@ -37,6 +37,9 @@ struct LengthScale {
   std::vector<double> rho0;        ///< eq. (14)
 };
 
+/// rho0 of eq. (14) for resolution alpha and length scale L.
+inline double optimal_density(double alpha, double L) { return kC0 / (alpha * alpha * L * L); }
+
 /// L1 of eq. (6) from principal curvatures (+inf on a flat patch).
 inline double curvature_length(double kmin, double kmax) {
   const double k2 = 0.5 * (kmin * kmin + kmax * kmax);

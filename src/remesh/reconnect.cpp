@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "remesh/features.hpp"
+
 namespace asmesh {
 
 namespace {
@@ -45,9 +47,7 @@ bool kept_edges_allow_flip(const SurfaceMesh& mesh, const NodeState& state, inde
   if (new_kept && !old_kept) return false;
   const Vec3 &x1 = mesh.position(n1), &x2 = mesh.position(n2), &x3 = mesh.position(n3),
              &x4 = mesh.position(n4);
-  const Vec3 a = (x3 - x1).cross(x4 - x1), b = (x4 - x2).cross(x3 - x2);
-  // Coplanar (to round-off): the two triangles are parts of one flat piece.
-  return a.cross(b).norm() <= 1e-9 * a.norm() * b.norm();
+  return coplanar((x3 - x1).cross(x4 - x1), (x4 - x2).cross(x3 - x2));
 }
 
 bool should_flip(const SurfaceMesh& mesh, const NodeState& state, index_t h,

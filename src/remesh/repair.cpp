@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "remesh/features.hpp"
 
 namespace asmesh {
 
@@ -26,16 +27,15 @@ bool sane_flip(const SurfaceMesh& mesh, index_t h) {
 
 // The triangles of the edge of h lie in one plane (to round-off).
 bool flat_pair(const SurfaceMesh& mesh, index_t h) {
-  const Vec3 a = mesh.face_area_vector(SurfaceMesh::face_of(h));
-  const Vec3 b = mesh.face_area_vector(SurfaceMesh::face_of(mesh.opposite(h)));
-  return a.cross(b).norm() <= 1e-9 * a.norm() * b.norm();
+  return coplanar(mesh.face_area_vector(SurfaceMesh::face_of(h)),
+                  mesh.face_area_vector(SurfaceMesh::face_of(mesh.opposite(h))));
 }
 
-// The triangles of the edge of h turn by less than 60 degrees (no sharp edge).
+// The triangles of the edge of h meet at no sharp edge (features.hpp).
 bool smooth_pair(const SurfaceMesh& mesh, index_t h) {
   const Vec3 a = mesh.face_area_vector(SurfaceMesh::face_of(h));
   const Vec3 b = mesh.face_area_vector(SurfaceMesh::face_of(mesh.opposite(h)));
-  return a.dot(b) > 0.5 * a.norm() * b.norm();
+  return a.norm() * b.norm() > 0 && !sharp_between(a, b);
 }
 
 // Every triangle around v lies in one plane (to round-off); with `smooth`,

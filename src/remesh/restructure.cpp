@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <iomanip>
 #include <sstream>
 #include <string>
@@ -335,8 +336,13 @@ RestructureReport restructure(SurfaceMesh& mesh, const Params& params,
     lso.min_L1 = &min_L1;
   }
   LengthScale ls = compute_length_scale(frozen, lso);
-  if (unresolved.count > 0)
-    grade_from_kept(frozen.mesh(), kept_band(frozen.mesh(), unresolved.flag), alpha, ls.L, ls.rho0);
+  // The kept nodes (remesh/features.hpp): frozen and current nodes are one
+  // and the same here.
+  std::vector<std::uint8_t> kept_nodes;
+  if (unresolved.count > 0) {
+    kept_nodes = kept_band(frozen.mesh(), unresolved.flag);
+    grade_from_kept(frozen.mesh(), kept_nodes, alpha, ls.L, ls.rho0);
+  }
   rep.target_nodes = integrate_density(frozen.mesh(), ls.rho0);
   // The node cap, before refining (N ~ integral of rho0, Sec. 2.1; the 5%
   // margin covers the scatter of the final count about it).
@@ -359,7 +365,7 @@ RestructureReport restructure(SurfaceMesh& mesh, const Params& params,
   NodeState state;
   state.resize(work.vertex_slots());
   for (index_t v = 0; v < work.vertex_slots(); ++v) state.hint[v] = v;
-  if (unresolved.count > 0) state.pinned = kept_band(work, unresolved.flag);
+  if (unresolved.count > 0) state.pinned = std::move(kept_nodes);
   project_all(work, frozen, state);
 
   Targets targets;
