@@ -174,6 +174,10 @@ void run_case(const std::string& shape, int level, double nodes) {
   RestructureTuning tuning;
   const char* v2 = std::getenv("BENCH_VERIFY_PHASE2");
   tuning.verify_phase2_after_phase1 = v2 && std::atoi(v2) == 1;
+  // BENCH_VALENCE_BAND=B: ReconnectOptions::valence_band (0: the paper's
+  // criterion A.1 alone, the engine before 2026-12-23).
+  if (const char* b = std::getenv("BENCH_VALENCE_BAND"))
+    tuning.reconnect.valence_band = tuning.topology.reconnect.valence_band = std::atof(b);
   SurfaceMesh ours = input;
   RestructureReport r;
   Clock t0 = now();

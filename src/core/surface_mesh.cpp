@@ -141,18 +141,19 @@ void SurfaceMesh::build_connectivity() {
   }
 
   out_.assign(nv, kInvalid);
-  std::vector<int> incident(nv, 0);
+  valence_.assign(nv, 0);
   for (index_t h = 0; h < nh; ++h) {
     out_[from(h)] = h;
-    ++incident[from(h)];
+    ++valence_[from(h)];
   }
   // Every vertex star must be a single fan.
   for (index_t v = 0; v < nv; ++v) {
+    if (out_[v] == kInvalid) continue;
     int n = 0;
     for_each_outgoing(v, [&](index_t) { ++n; });
-    if (n != incident[v])
+    if (n != valence_[v])
       fail(ASM_E_INVALID_MESH, "vertex ", v,
-           " is non-manifold: its triangles form more than one fan (", n, " of its ", incident[v],
+           " is non-manifold: its triangles form more than one fan (", n, " of its ", valence_[v],
            " triangles are connected around it)");
   }
   live_vertices_ = nv;
@@ -239,12 +240,6 @@ bool SurfaceMesh::is_compact() const {
 }
 
 // ---------------------------------------------------------------- queries ---
-
-int SurfaceMesh::valence(index_t v) const {
-  int n = 0;
-  for_each_outgoing(v, [&](index_t) { ++n; });
-  return n;
-}
 
 void SurfaceMesh::one_ring(index_t v, std::vector<index_t>& out) const {
   out.clear();

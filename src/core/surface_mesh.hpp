@@ -78,8 +78,9 @@ class SurfaceMesh {
       h = rotate(h);
     } while (h != start);
   }
-  /// Number of neighbours (coordination number Nc).
-  int valence(index_t v) const;
+  /// Number of neighbours (coordination number Nc); kept with the
+  /// connectivity (0 for a deleted vertex).
+  int valence(index_t v) const { return valence_[v]; }
   /// Neighbours of v in counter-clockwise order.
   void one_ring(index_t v, std::vector<index_t>& out) const;
   /// Half-edge from a to b, or kInvalid if they are not joined.
@@ -168,6 +169,7 @@ class SurfaceMesh {
   std::vector<index_t> twin_;     // per half-edge
   std::vector<index_t> out_;      // per vertex; kInvalid if deleted
   std::vector<index_t> surface_;  // per vertex
+  std::vector<index_t> valence_;  // per vertex: its corners (= neighbours: one fan, closed)
   std::vector<index_t> free_faces_;
   index_t live_vertices_ = 0;
   index_t live_faces_ = 0;

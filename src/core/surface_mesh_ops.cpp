@@ -13,6 +13,7 @@ index_t SurfaceMesh::add_vertex(const Vec3& p, index_t surface) {
   pos_.push_back(p);
   out_.push_back(kPending);
   surface_.push_back(surface);
+  valence_.push_back(0);
   for (FieldData& f : fields_) f.values.resize(f.values.size() + f.components, 0.0);
   return v;
 }
@@ -88,6 +89,10 @@ bool SurfaceMesh::replace_faces(const std::vector<index_t>& old_faces,
         pending.push_back(v);
 
   // Commit: reuse old slots, then free ones, then append.
+  for (index_t f : old_faces)
+    for (int k = 0; k < 3; ++k) --valence_[corner_[3 * f + k]];
+  for (const auto& t : new_tris)
+    for (index_t v : t) ++valence_[v];
   std::vector<index_t> slots;
   slots.reserve(m);
   for (std::size_t i = 0; i < m; ++i) {
@@ -204,6 +209,7 @@ void SurfaceMesh::drop_pending_vertices(index_t first) {
   pos_.resize(first);
   out_.resize(first);
   surface_.resize(first);
+  valence_.resize(first);
   for (FieldData& f : fields_) f.values.resize(static_cast<std::size_t>(first) * f.components);
 }
 
@@ -217,12 +223,13 @@ std::vector<index_t> SurfaceMesh::compact() {
   for (index_t f = 0; f < nf; ++f)
     if (!face_deleted(f)) fmap[f] = m++;
   std::vector<Vec3> pos(n);
-  std::vector<index_t> out(n), surf(n), corner(3 * static_cast<std::size_t>(m)),
+  std::vector<index_t> out(n), surf(n), val(n), corner(3 * static_cast<std::size_t>(m)),
       twin(3 * static_cast<std::size_t>(m));
   for (index_t v = 0; v < nv; ++v)
     if (vmap[v] != kInvalid) {
       pos[vmap[v]] = pos_[v];
       surf[vmap[v]] = surface_[v];
+      val[vmap[v]] = valence_[v];
       out[vmap[v]] = 3 * fmap[face_of(out_[v])] + out_[v] % 3;
     }
   for (index_t f = 0; f < nf; ++f)
@@ -243,6 +250,7 @@ std::vector<index_t> SurfaceMesh::compact() {
   pos_.swap(pos);
   out_.swap(out);
   surface_.swap(surf);
+  valence_.swap(val);
   corner_.swap(corner);
   twin_.swap(twin);
   free_faces_.clear();
@@ -296,6 +304,11 @@ std::string SurfaceMesh::check_consistency() const {
     });
     if (n != incident[v]) {
       os << "vertex " << v << " is not a single fan";
+      return os.str();
+    }
+    if (valence_[v] != n) {
+      os << "vertex " << v << " has a stale valence (" << valence_[v] << " recorded, " << n
+         << " found)";
       return os.str();
     }
     std::sort(nb.begin(), nb.end());

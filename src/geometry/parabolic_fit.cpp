@@ -399,12 +399,16 @@ FitResult fit_paraboloid(const Vec3& x0, const Vec3* pts, int n, const Vec3& nor
       const double phi[kQ] = {X * X,     X * Y,     Y * Y,     X,         Y,
                               X * X * X, X * X * Y, X * Y * Y, Y * Y * Y, Z * Z};
       const int K = use_quadric ? kQ : 5;
+      // The lower triangle only: both solvers read no other (solve_spd; the
+      // LDLT below and its L1 norm, Eigen's default Lower).
       for (int i = 0; i < K; ++i) {
         rhsQ[i] += w * Z * phi[i];
-        for (int k = 0; k < K; ++k) MQ[i][k] += w * phi[i] * phi[k];
+        for (int k = 0; k <= i; ++k) MQ[i][k] += w * phi[i] * phi[k];
       }
       zmax = std::max(zmax, std::abs(Z));
     }
+    for (int i = 0; i < kQ; ++i)
+      for (int k = i + 1; k < kQ; ++k) MQ[i][k] = MQ[k][i];
     // The quadric fit, where the points determine it and the term stays a
     // correction (|m z| <= 1/2 at every point); else the paraboloid, for
     // this and all later iterations.

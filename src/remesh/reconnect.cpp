@@ -71,12 +71,34 @@ bool should_flip(const SurfaceMesh& mesh, const NodeState& state, index_t h,
   } else {
     const double s1 = std::abs((circumcenter(x1, x3, x4) - x1).dot(e));
     const double s2 = std::abs((circumcenter(x2, x3, x4) - x2).dot(e));
-    if (!(l < s1 + s2)) return false;  // criterion (A.1)
-    // Kept nodes never move, so four of them on a circle (a grid square of
-    // a CAD face) would flip to and fro forever: there a flip must gain.
-    if (state.is_pinned(n1) && state.is_pinned(n2) && state.is_pinned(n3) && state.is_pinned(n4) &&
-        !(l < (s1 + s2) * (1 - 1e-6)))
-      return false;
+    const bool any_kept =
+        state.is_pinned(n1) || state.is_pinned(n2) || state.is_pinned(n3) || state.is_pinned(n4);
+    const bool all_kept =
+        state.is_pinned(n1) && state.is_pinned(n2) && state.is_pinned(n3) && state.is_pinned(n4);
+    // (Not next to kept nodes: they never move, and the valences of the
+    // input's polyhedron are what they are.)
+    if (opt.valence_band > 0 && !any_kept) {
+      // Criterion (A.1) with the valence band (docs/remesher.md, "Valence
+      // band"): where the flip changes sum (Nc - 6)^2 of the four nodes,
+      // by -2g, the margin of (A.1) decides with an offset of the band, in
+      // its antisymmetric form (the margin of this flip less that of the
+      // flip back, halved), so that no flip is undone by the reverse test.
+      const int g = mesh.valence(n3) + mesh.valence(n4) - mesh.valence(n1) - mesh.valence(n2) - 2;
+      const double margin = (s1 + s2 - l) / l;
+      if (g == 0) {
+        if (!(margin > 0)) return false;  // criterion (A.1)
+      } else {
+        const double back = delaunay_margin(x3, x4, x1, x2);
+        if (!(back > -1e299)) return false;  // a flat new triangle
+        const double sym = 0.5 * (margin - back);
+        if (!(g > 0 ? sym > -opt.valence_band : sym > opt.valence_band)) return false;
+      }
+    } else {
+      if (!(l < s1 + s2)) return false;  // criterion (A.1)
+      // Kept nodes never move, so four of them on a circle (a grid square
+      // of a CAD face) would flip to and fro forever: there a flip must gain.
+      if (all_kept && !(l < (s1 + s2) * (1 - 1e-6))) return false;
+    }
   }
   const double kappa = std::max(std::max(state.kappa[n1], state.kappa[n2]),
                                 std::max(state.kappa[n3], state.kappa[n4]));

@@ -13,6 +13,9 @@
 //    current mesh). Here the surface is frozen (fits on the input only), so
 //    during the passes min_valence = 4 is used and raise_valence() restores
 //    Nc >= 5 for the output (docs/remesher.md, "Valence constraint").
+// Where a flip moves the four nodes' valences towards or away from 6, the
+// criterion carries an offset (ReconnectOptions::valence_band; not in the
+// paper: docs/remesher.md, "Valence band").
 #pragma once
 
 #include <vector>
@@ -27,6 +30,13 @@ struct ReconnectOptions {
   double curvature_bound = 1.0;
   int max_sweeps = 20;
   int min_valence = 5;  ///< least Nc an end node (3, 4) may keep after a flip
+  /// Where a flip changes the valence deviation sum (Nc - 6)^2 of its four
+  /// nodes by -2g (g != 0), it is taken when the antisymmetric margin of
+  /// (A.1), (s1 + s2 - l) / l less that of the flip back, halved, exceeds
+  /// -valence_band (g > 0: towards Nc = 6) or +valence_band (g < 0); where
+  /// g = 0, (A.1) as it stands. 0: (A.1) everywhere, as in the paper
+  /// (docs/remesher.md, "Valence band").
+  double valence_band = 0.25;
 };
 
 /// Flipping edge n3-n4 of the quad n1, n3, n2, n4 into n1-n2, as far as the

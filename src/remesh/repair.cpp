@@ -1,10 +1,13 @@
 #include "remesh/repair.hpp"
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "core/error.hpp"
 #include "remesh/features.hpp"
+#include "remesh/operations.hpp"
 
 namespace asmesh {
 
@@ -49,10 +52,119 @@ bool flat_star(const SurfaceMesh& mesh, index_t v, bool smooth = false) {
   return ok;
 }
 
+// Twice the vector area of v's link polygon (its ring, counter-clockwise):
+// the star's orientation, whatever v's own position.
+Vec3 ring_area(const SurfaceMesh& mesh, const std::vector<index_t>& ring) {
+  Vec3 a = Vec3::Zero();
+  const Vec3& o = mesh.position(ring[0]);
+  for (std::size_t i = 1; i + 1 < ring.size(); ++i)
+    a += (mesh.position(ring[i]) - o).cross(mesh.position(ring[i + 1]) - o);
+  return a;
+}
+
+// v has been pushed through its ring: a triangle of its star faces against
+// the star's orientation (the sum of its triangles' area vectors).
+bool pushed_through(const SurfaceMesh& mesh, index_t v) {
+  Vec3 sum = Vec3::Zero();
+  mesh.for_each_outgoing(v,
+                         [&](index_t h) { sum += mesh.face_area_vector(SurfaceMesh::face_of(h)); });
+  bool folded = false;
+  mesh.for_each_outgoing(v, [&](index_t h) {
+    folded = folded || !(mesh.face_area_vector(SurfaceMesh::face_of(h)).dot(sum) > 0);
+  });
+  return folded;
+}
+
+// The triangulation of the ring polygon (counter-clockwise about `normal`)
+// that maximises the least angle in the plane normal to `normal`, every
+// triangle counter-clockwise and no diagonal an edge of the mesh already:
+// dynamic programming over the sub-polygons i .. j (for rings longer than
+// best_fill()'s 7). False if none qualifies.
+bool fill_ring(const SurfaceMesh& mesh, const Vec3& normal, const std::vector<index_t>& ring,
+               std::vector<std::array<index_t, 3>>& fill) {
+  const int n = static_cast<int>(ring.size());
+  const Vec3 t1 = normal.unitOrthogonal(), t2 = normal.cross(t1);
+  std::vector<Eigen::Vector2d> q(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    const Vec3 d = mesh.position(ring[i]) - mesh.position(ring[0]);
+    q[i] = Eigen::Vector2d(d.dot(t1), d.dot(t2));
+  }
+  auto usable = [&](int a, int b) {  // a side, or a diagonal not in the mesh
+    return b - a == 1 || (a == 0 && b == n - 1) || mesh.find_halfedge(ring[a], ring[b]) == kInvalid;
+  };
+  auto min_angle = [&](int a, int b, int c) {
+    const int id[3] = {a, b, c};
+    const Eigen::Vector2d u = q[b] - q[a], w = q[c] - q[a];
+    if (!(u.x() * w.y() - u.y() * w.x() > 0)) return -1.0;  // not counter-clockwise
+    double m = 1e300;
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector2d e1 = q[id[(k + 1) % 3]] - q[id[k]], e2 = q[id[(k + 2) % 3]] - q[id[k]];
+      m = std::min(m, std::atan2(std::abs(e1.x() * e2.y() - e1.y() * e2.x()), e1.dot(e2)));
+    }
+    return m;
+  };
+  std::vector<double> best(static_cast<std::size_t>(n * n), -1.0);
+  std::vector<int> split(static_cast<std::size_t>(n * n), -1);
+  for (int i = 0; i + 1 < n; ++i) best[i * n + i + 1] = 1e300;
+  for (int len = 2; len < n; ++len)
+    for (int i = 0; i + len < n; ++i) {
+      const int j = i + len;
+      if (!usable(i, j)) continue;
+      for (int k = i + 1; k < j; ++k) {
+        const double v = std::min({best[i * n + k], best[k * n + j], min_angle(i, k, j)});
+        if (v > best[i * n + j]) {
+          best[i * n + j] = v;
+          split[i * n + j] = k;
+        }
+      }
+    }
+  if (!(best[n - 1] > 0)) return false;
+  fill.clear();
+  std::vector<std::pair<int, int>> todo = {{0, n - 1}};
+  while (!todo.empty()) {
+    const auto [i, j] = todo.back();
+    todo.pop_back();
+    if (j - i < 2) continue;
+    const int k = split[i * n + j];
+    fill.push_back({{ring[i], ring[k], ring[j]}});
+    todo.push_back({i, k});
+    todo.push_back({k, j});
+  }
+  return true;
+}
+
 }  // namespace
 
-long repair_valence(SurfaceMesh& mesh, bool keep_shape) {
-  // 12 nodes (the icosahedron) is the least a closed surface with Nc >= 5 can have.
+long remove_pushed_through(SurfaceMesh& mesh, bool keep_shape) {
+  long removed = 0;
+  std::vector<index_t> ring;
+  std::vector<std::array<index_t, 3>> fill;
+  for (int sweep = 0; sweep < 3; ++sweep) {
+    long changed = 0;
+    for (index_t v = 0; v < mesh.vertex_slots(); ++v) {
+      if (mesh.vertex_deleted(v)) continue;
+      if (!pushed_through(mesh, v)) continue;
+      if (keep_shape && !flat_star(mesh, v)) continue;
+      mesh.one_ring(v, ring);
+      const Vec3 n = ring_area(mesh, ring);
+      // The ring is filled as a subtraction fills it (min angle in the
+      // ring's plane, no edge twice); valences are raised afterwards.
+      if (!(n.squaredNorm() > 0)) continue;
+      const bool filled = ring.size() <= 7
+                              ? best_fill(mesh, v, n.normalized(), ring, fill, 3)
+                              : ring.size() <= 16 && fill_ring(mesh, n.normalized(), ring, fill);
+      if (filled && mesh.remove_vertex(v, fill)) ++changed;
+    }
+    removed += changed;
+    if (changed == 0) break;
+  }
+  return removed;
+}
+
+namespace {
+
+// 12 nodes (the icosahedron) is the least a closed surface with Nc >= 5 can have.
+void check_node_counts(const SurfaceMesh& mesh) {
   std::vector<index_t> count(static_cast<std::size_t>(mesh.surface_count()), 0);
   for (index_t v = 0; v < mesh.vertex_slots(); ++v)
     if (!mesh.vertex_deleted(v)) ++count[mesh.surface_of(v)];
@@ -61,7 +173,10 @@ long repair_valence(SurfaceMesh& mesh, bool keep_shape) {
       fail(ASM_E_INVALID_MESH, "surface ", s, " has ", count[s],
            " nodes: at least 12 are needed for every node to have 5 or more neighbours, which "
            "the local surface fits require (refine the input)");
+}
 
+// Flips and removals until every node has Nc >= 5 (repair_valence()).
+long raise_to_five(SurfaceMesh& mesh, bool keep_shape) {
   long ops = 0;
   std::vector<index_t> ring;
   for (int sweep = 0; sweep < 20; ++sweep) {
@@ -116,6 +231,29 @@ long repair_valence(SurfaceMesh& mesh, bool keep_shape) {
            "surface fits require");
   mesh.compact();
   return ops;
+}
+
+}  // namespace
+
+long repair_valence(SurfaceMesh& mesh, bool keep_shape) {
+  check_node_counts(mesh);
+  bool folded = false;
+  for (index_t v = 0; v < mesh.vertex_slots() && !folded; ++v)
+    folded = !mesh.vertex_deleted(v) && pushed_through(mesh, v);
+  if (folded) {
+    // Where the removals leave a mesh no flip or removal can raise to Nc
+    // >= 5 (a coarse input: they cascade), the input is repaired without
+    // them, as it was before they were made.
+    SurfaceMesh unremoved = mesh;
+    try {
+      const long removed = remove_pushed_through(mesh, keep_shape);
+      check_node_counts(mesh);
+      return removed + raise_to_five(mesh, keep_shape);
+    } catch (const Error&) {
+      mesh = std::move(unremoved);
+    }
+  }
+  return raise_to_five(mesh, keep_shape);
 }
 
 }  // namespace asmesh

@@ -97,10 +97,10 @@ TEST(RemeshHistory, Level3AndLevel4Agree) {
 // curvature fits, 2.4 % high on the 162-node sphere. The frozen surface's
 // quadric fits are exact on a sphere, and the two counts agree within the
 // issue's 3 %; both targets are the exact sphere's integral of rho0, c0 /
-// alpha^2 * 4 pi, within the polyhedra's area error. (The other
-// half, std l/l0 within 0.02, is at its limit from level 2: 0.017 in the
-// Release build, 0.021 in the sanitizers' -- another round-off realization;
-// not asserted here, reported in docs/remesher.md.)
+// alpha^2 * 4 pi, within the polyhedra's area error. The edge statistics
+// agree within the 0.02 since the valence band of the reconnection
+// (docs/remesher.md, "Valence band"): std l/l0 0.095 / 0.085 on 2026-12-23,
+// where (A.1) alone left the refinement from level 2 at 0.120 against 0.098.
 TEST(RemeshHistory, Level2AndLevel4Agree) {
   SurfaceMesh a = make_sphere(2, 1.0, Vec3::Zero());
   SurfaceMesh b = make_sphere(4, 1.0, Vec3::Zero());
@@ -115,6 +115,9 @@ TEST(RemeshHistory, Level2AndLevel4Agree) {
   EXPECT_NEAR(rb.target_nodes_out, exact, 0.02 * exact) << test::describe(rb);
   expect_quality(a, ra, 0.2);
   expect_quality(b, rb, 0.2);
+  const test::Quality qa = test::quality(a, 0.2), qb = test::quality(b, 0.2);
+  EXPECT_NEAR(qa.mean_ratio, qb.mean_ratio, 0.02) << test::describe(qa) << test::describe(qb);
+  EXPECT_NEAR(qa.std_ratio, qb.std_ratio, 0.02) << test::describe(qa) << test::describe(qb);
 }
 
 // N ~ integral of rho0 dS (Sec. 2.1), within 10 %.

@@ -223,6 +223,41 @@ TEST(RemeshRepair, ScrambledValencesAndSqueezedNodes) {
   }
 }
 
+// Other scrambles and squeezes of the same kind (seeds 1-40 at squeezes
+// 0.2, 1e-3 and 1e-8 all converge since remove_pushed_through(); before it
+// 17 of 20 did at 1e-3 and 15 of 20 at 1e-8, the rest stalled on the creases
+// the folds put into the frozen surface: docs/remesher.md).
+TEST(RemeshRepair, ScrambledSpheresOfOtherSeeds) {
+  for (unsigned seed : {2u, 4u, 7u, 14u, 15u}) {
+    for (double squeeze : {0.2, 1e-8}) {
+      SurfaceMesh m = scrambled_sphere(3, 0.3, 20, squeeze, seed);
+      expect_restructured(m, 0.2,
+                          "seed " + std::to_string(seed) + ", squeeze " + std::to_string(squeeze));
+    }
+  }
+}
+
+// A node pushed through its ring (a local fold) is removed before the fits
+// and its ring filled; nothing else changes.
+TEST(RemeshRepair, NodePushedThroughItsRingIsRemoved) {
+  SurfaceMesh m = make_sphere(3, 1.0, Vec3::Zero());
+  const index_t v = 100;
+  const index_t w = m.to(m.outgoing(v));
+  // Beyond its neighbour w, on the sphere: the star folds over at w.
+  m.set_position(v, (m.position(w) + 0.4 * (m.position(w) - m.position(v))).normalized());
+  const index_t n = m.vertex_count();
+  SurfaceMesh clean = make_sphere(3, 1.0, Vec3::Zero());
+  EXPECT_EQ(remove_pushed_through(clean), 0);
+  EXPECT_EQ(remove_pushed_through(m), 1);
+  EXPECT_EQ(m.vertex_count(), n - 1);
+  EXPECT_TRUE(m.vertex_deleted(v));
+  EXPECT_EQ(m.check_consistency(), "");
+  for (index_t f = 0; f < m.face_slots(); ++f)
+    if (!m.face_deleted(f)) {
+      EXPECT_GT(m.face_area_vector(f).dot(m.position(m.corner(f, 0))), 0) << "face " << f;
+    }
+}
+
 TEST(RemeshRepair, ValenceThreeNodesAndNeedleAngles) {
   SurfaceMesh m = sphere_with_valence3(3, 200, 5);
   ASSERT_EQ(min_valence(m), 3);
