@@ -45,8 +45,11 @@ Vec3 node_velocity(const SurfaceMesh& mesh, const NodeState& state, const Target
   const Vec3& x = mesh.position(v);
   double lsum = 0, lmin = 1e300;
   int nc = 0;
+  constexpr int kKept = 16;  // edge lengths kept for the second loop
+  double lengths[kKept];
   mesh.for_each_outgoing(v, [&](index_t h) {
     const double l = (mesh.position(mesh.to(h)) - x).norm();
+    if (nc < kKept) lengths[nc] = l;
     lsum += l;
     lmin = std::min(lmin, l);
     ++nc;
@@ -55,11 +58,13 @@ Vec3 node_velocity(const SurfaceMesh& mesh, const NodeState& state, const Target
   Vec3 f = Vec3::Zero();
   double stiff = 0;  // half the trace of the tangent stiffness of the springs
   bool by_kept = false;
+  int k = 0;
   mesh.for_each_outgoing(v, [&](index_t h) {
     const index_t w = mesh.to(h);
     by_kept = by_kept || state.is_pinned(w);
     const Vec3 e = mesh.position(w) - x;
-    const double l = e.norm();
+    const double l = k < kKept ? lengths[k] : e.norm();
+    ++k;
     const double l0 = std::min(t.edge(v, w), cap);
     if (l > 0 && l0 > 0) {
       f += e * ((l - l0) / (l0 * l));  // e_hat * gamma / l0, eq. (9)
@@ -79,16 +84,26 @@ Vec3 node_velocity(const SurfaceMesh& mesh, const NodeState& state, const Target
 
 namespace {
 
-// Fold measure of v's star: the least cosine between a triangle's normal and
-// v's surface normal (-1 for a collapsed triangle).
-double fold_measure(const SurfaceMesh& mesh, const NodeState& state, index_t v) {
+// Fold measure of v's star with the nodes at position(w) and v's surface
+// normal `normal`: the least cosine between a triangle's normal and it (-1
+// for a collapsed triangle).
+template <class Position>
+double fold_measure_at(const SurfaceMesh& mesh, index_t v, const Vec3& normal, Position position) {
   double q = 1;
   mesh.for_each_outgoing(v, [&](index_t h) {
-    const Vec3 a = mesh.face_area_vector(SurfaceMesh::face_of(h));
+    const index_t f = SurfaceMesh::face_of(h);
+    const Vec3& p0 = position(mesh.corner(f, 0));
+    const Vec3 a = (position(mesh.corner(f, 1)) - p0).cross(position(mesh.corner(f, 2)) - p0);
     const double n = a.norm();
-    q = std::min(q, n > 0 ? a.dot(state.normal[v]) / n : -1.0);
+    q = std::min(q, n > 0 ? a.dot(normal) / n : -1.0);
   });
   return q;
+}
+
+// ... as the nodes are now.
+double fold_measure(const SurfaceMesh& mesh, const NodeState& state, index_t v) {
+  return fold_measure_at(mesh, v, state.normal[v],
+                         [&](index_t w) -> const Vec3& { return mesh.position(w); });
 }
 
 // The fold guard: a step is refused if it leaves the star below the limit
@@ -191,7 +206,7 @@ RelaxResult relax_active(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeSta
       s.x0.resize(slots);
       s.v1.resize(slots);
       s.len.resize(slots);
-      s.fold0.resize(slots);
+      s.n0.resize(slots);
       s.revert.resize(slots);
       s.stepped.resize(slots, 0);
     }
@@ -256,7 +271,9 @@ RelaxResult relax_active(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeSta
     if (node_steps) *node_steps += nm;
 #pragma omp parallel if (nm > kParallelMin)
     {
-      // Velocities of the neighbours not evaluated above; fold measures at the step start.
+      // Velocities of the neighbours not evaluated above; positions and
+      // normals at the step start (the fold guard's measure before the
+      // step is taken from them where it is needed).
 #pragma omp for schedule(static)
       for (index_t i = 0; i < nm; ++i) errors.run([&] {
         const index_t v = s.moving[i];
@@ -264,7 +281,7 @@ RelaxResult relax_active(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeSta
           s.v1[v] = node_velocity(mesh, state, targets, v, &s.len[v]);
           s.speed[v] = s.v1[v].norm();
         }
-        s.fold0[v] = fold_measure(mesh, state, v);
+        s.n0[v] = state.normal[v];
         s.x0[v] = mesh.position(v);
       });
       // Heun: predictor, projection, corrector, projection.
@@ -295,8 +312,16 @@ RelaxResult relax_active(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeSta
 #pragma omp for schedule(static)
         for (index_t i = 0; i < nm; ++i) errors.run([&] {
           const index_t v = s.moving[i];
-          s.revert[v] = (mesh.position(v) - s.x0[v]).squaredNorm() > 0 &&
-                        step_folds(mesh, state, v, s.fold0[v]);
+          s.revert[v] = false;
+          if (!((mesh.position(v) - s.x0[v]).squaredNorm() > 0)) return;
+          const double after = fold_measure(mesh, state, v);
+          if (!(after < kFoldLimit)) return;
+          // The star at the step start: moving nodes at x0 (s.marks holds
+          // the moving set), the others where they are.
+          const double before = fold_measure_at(mesh, v, s.n0[v], [&](index_t w) -> const Vec3& {
+            return s.marks.vertex(w) ? s.x0[w] : mesh.position(w);
+          });
+          s.revert[v] = after < before;
         });
 #pragma omp for schedule(static) reduction(+ : reverted)
         for (index_t i = 0; i < nm; ++i) errors.run([&] {

@@ -114,7 +114,7 @@ struct ActiveRelaxScratch {
   std::vector<index_t> eval, fast, moving, refresh;
   std::vector<Vec3> x0, v1;
   std::vector<StepScale> len;
-  std::vector<double> fold0;
+  std::vector<Vec3> n0;  ///< normals at the step start (the fold guard's "before")
   std::vector<std::uint8_t> revert;
   std::vector<std::uint32_t> eval_stamp;  ///< round of a node's last evaluation
   std::vector<std::uint8_t> stepped;      ///< took the last step (see kSettle)

@@ -66,12 +66,12 @@ double a0_at(const SurfaceMesh& mesh, const std::vector<double>& rho_bar, index_
 
 // eq. (A.5): the Nc triangles around v (weight 5 / 6Nc each) and the Nc
 // triangles across the outer edges of its star (1 / 6Nc each).
-double l0p_at(const SurfaceMesh& mesh, const std::vector<double>& A0, index_t v) {
+double l0p_at(const SurfaceMesh& mesh, const std::vector<double>& rootA0, index_t v) {
   double inner = 0, outer = 0;
   int nc = 0;
   mesh.for_each_outgoing(v, [&](index_t h) {
-    inner += std::sqrt(A0[SurfaceMesh::face_of(h)]);
-    outer += std::sqrt(A0[SurfaceMesh::face_of(mesh.opposite(SurfaceMesh::next(h)))]);
+    inner += rootA0[SurfaceMesh::face_of(h)];
+    outer += rootA0[SurfaceMesh::face_of(mesh.opposite(SurfaceMesh::next(h)))];
     ++nc;
   });
   const double w = (5.0 * inner + outer) / (6.0 * nc);
@@ -84,6 +84,7 @@ void compute_targets(const SurfaceMesh& mesh, const std::vector<double>& rho0, T
   const index_t nv = mesh.vertex_slots(), nf = mesh.face_slots();
   t.rho_bar.assign(nv, 0.0);
   t.A0.assign(nf, 0.0);
+  t.rootA0.assign(nf, 0.0);
   t.l0p.assign(nv, 0.0);
   ParallelErrors errors;  // no exception may leave the region (core/parallel.hpp)
 #pragma omp parallel if (nv > kParallelMin)
@@ -93,10 +94,14 @@ void compute_targets(const SurfaceMesh& mesh, const std::vector<double>& rho0, T
       errors.run([&] { if (!mesh.vertex_deleted(v)) t.rho_bar[v] = rho_bar_at(mesh, rho0, v); });
 #pragma omp for schedule(static)
     for (index_t f = 0; f < nf; ++f)
-      errors.run([&] { if (!mesh.face_deleted(f)) t.A0[f] = a0_at(mesh, t.rho_bar, f); });
+      errors.run([&] {
+        if (mesh.face_deleted(f)) return;
+        t.A0[f] = a0_at(mesh, t.rho_bar, f);
+        t.rootA0[f] = std::sqrt(t.A0[f]);
+      });
 #pragma omp for schedule(static)
     for (index_t v = 0; v < nv; ++v)
-      errors.run([&] { if (!mesh.vertex_deleted(v)) t.l0p[v] = l0p_at(mesh, t.A0, v); });
+      errors.run([&] { if (!mesh.vertex_deleted(v)) t.l0p[v] = l0p_at(mesh, t.rootA0, v); });
   }
   errors.rethrow();
 }
@@ -107,6 +112,7 @@ void refresh_targets(const SurfaceMesh& mesh, const std::vector<double>& rho0,
   t.rho_bar.resize(static_cast<std::size_t>(mesh.vertex_slots()), 0.0);
   t.l0p.resize(static_cast<std::size_t>(mesh.vertex_slots()), 0.0);
   t.A0.resize(static_cast<std::size_t>(mesh.face_slots()), 0.0);
+  t.rootA0.resize(static_cast<std::size_t>(mesh.face_slots()), 0.0);
   // Rings 0-1: rho_bar; faces touching them: A0; rings 0-3: l0' (an A0
   // within two rings of a node enters its l0').
   verts.clear();
@@ -117,9 +123,10 @@ void refresh_targets(const SurfaceMesh& mesh, const std::vector<double>& rho0,
     mesh.for_each_outgoing(verts[i], [&](index_t h) {
       const index_t f = SurfaceMesh::face_of(h);
       t.A0[f] = a0_at(mesh, t.rho_bar, f);
+      t.rootA0[f] = std::sqrt(t.A0[f]);
     });
   const std::size_t n2 = layer[3];
-  for (std::size_t i = 0; i < n2; ++i) t.l0p[verts[i]] = l0p_at(mesh, t.A0, verts[i]);
+  for (std::size_t i = 0; i < n2; ++i) t.l0p[verts[i]] = l0p_at(mesh, t.rootA0, verts[i]);
 }
 
 std::size_t sync_targets(const SurfaceMesh& mesh, const std::vector<double>& rho0, Targets& t,
@@ -146,17 +153,19 @@ std::size_t sync_targets(const SurfaceMesh& mesh, const std::vector<double>& rho
 }
 
 RegionCount count_region(const SurfaceMesh& mesh, const Targets& t,
-                         const std::vector<index_t>& verts, Marks& marks) {
-  marks.begin(mesh.vertex_slots(), mesh.face_slots());
-  for (index_t v : verts) marks.mark_vertex(v);
+                         const std::vector<index_t>& verts, Marks& marks, bool marked) {
+  if (!marked) {
+    marks.begin(mesh.vertex_slots(), mesh.face_slots());
+    for (index_t v : verts) marks.mark_vertex(v);
+  }
   RegionCount r;
   for (index_t v : verts) {
     int inside = 0, nc = 0;
     mesh.for_each_outgoing(v, [&](index_t h) {
       ++nc;
       const index_t f = SurfaceMesh::face_of(h);
-      if (marks.vertex(mesh.corner(f, 0)) && marks.vertex(mesh.corner(f, 1)) &&
-          marks.vertex(mesh.corner(f, 2))) {
+      // (v itself is in the region: the other two corners decide.)
+      if (marks.vertex(mesh.to(h)) && marks.vertex(mesh.to(SurfaceMesh::next(h)))) {
         ++inside;
         if (!marks.face(f)) {  // each region triangle once
           marks.mark_face(f);

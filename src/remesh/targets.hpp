@@ -15,6 +15,7 @@ namespace asmesh {
 struct Targets {
   std::vector<double> rho_bar;  ///< eq. (A.3)
   std::vector<double> A0;       ///< eq. (A.2)
+  std::vector<double> rootA0;   ///< sqrt(A0), by face slot (what eq. A.5 averages)
   std::vector<double> l0p;      ///< l0'(i), eq. (A.5)
   /// l0 of the edge (a, b), eq. (A.4).
   double edge(index_t a, index_t b) const { return 0.5 * (l0p[a] + l0p[b]); }
@@ -68,7 +69,9 @@ struct RegionCount {
 };
 
 /// The region's triangles are those with all three vertices in `verts`.
+/// `marked`: `verts` are exactly the vertices marked by `marks`' current
+/// stamp, and no face is (collect_rings() just filled them).
 RegionCount count_region(const SurfaceMesh& mesh, const Targets& t,
-                         const std::vector<index_t>& verts, Marks& marks);
+                         const std::vector<index_t>& verts, Marks& marks, bool marked = false);
 
 }  // namespace asmesh
