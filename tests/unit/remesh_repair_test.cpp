@@ -206,14 +206,10 @@ SurfaceMesh fan_box(int k) {
   return SurfaceMesh::from_data(std::move(d), 1u << 24);
 }
 
+// (Until 2026-12-23 this converged in the Release build but not in the
+// sanitizers' -- convergence hung on round-off; skipped there. The folded
+// nodes are removed before the fits since, and it converges in both.)
 TEST(RemeshRepair, ScrambledValencesAndSqueezedNodes) {
-#if defined(__SANITIZE_ADDRESS__)
-  // Open bug (docs/remesher.md, open issues): on this scrambled input the
-  // passes converge in the Release build but not in the RelWithDebInfo +
-  // ASan build (60 passes, max |xdot| 0.29): convergence depends on round-off.
-  // Skipped (reported as skipped, not passed) there until that is fixed.
-  GTEST_SKIP() << "convergence on the scrambled sphere depends on round-off (open bug)";
-#endif
   for (double squeeze : {1e-3, 1e-8}) {
     SurfaceMesh m = scrambled_sphere(3, 0.3, 20, squeeze, 11);
     ASSERT_LE(min_valence(m), 4);
