@@ -120,6 +120,7 @@ bool fill_ring(const SurfaceMesh& mesh, const Vec3& normal, const std::vector<in
     }
   if (!(best[n - 1] > 0)) return false;
   fill.clear();
+  std::vector<int> triangles(static_cast<std::size_t>(n), 0);  // of the fill, at each ring node
   std::vector<std::pair<int, int>> todo = {{0, n - 1}};
   while (!todo.empty()) {
     const auto [i, j] = todo.back();
@@ -127,9 +128,16 @@ bool fill_ring(const SurfaceMesh& mesh, const Vec3& normal, const std::vector<in
     if (j - i < 2) continue;
     const int k = split[i * n + j];
     fill.push_back({{ring[i], ring[k], ring[j]}});
+    ++triangles[i];
+    ++triangles[k];
+    ++triangles[j];
     todo.push_back({i, k});
     todo.push_back({k, j});
   }
+  // Ring node i loses its edge to the removed node and gains triangles - 1
+  // diagonals: it must keep Nc >= 3 (as best_fill's bound below).
+  for (int i = 0; i < n; ++i)
+    if (mesh.valence(ring[i]) + triangles[i] - 2 < 3) return false;
   return true;
 }
 
