@@ -11,6 +11,7 @@
 // BENCH_TRACE=1 prints every pass, BENCH_PASSES caps the passes,
 // BENCH_BULK_RELAX sets RestructureTuning::bulk_relax_iterations;
 // BENCH_PLAIN_FITS gives the frozen surface the paper's one-ring paraboloids;
+// BENCH_VALENCE_BAND sets ReconnectOptions::valence_band (0: (A.1) alone);
 // BENCH_ROUNDS=1 makes one restructure() call instead of asm_restructure's
 // rounds (its repeat on its own output, remesh/restructure_rounds.hpp).
 #include <omp.h>
@@ -80,6 +81,8 @@ void run(const char* name, SurfaceMesh m, double alpha, double c2 = 0) {
   RestructureTuning tuning;
   if (const char* b = std::getenv("BENCH_BULK_RELAX")) tuning.bulk_relax_iterations = std::atoi(b);
   if (std::getenv("BENCH_PLAIN_FITS")) tuning.geometry = GeometryOptions{};
+  if (const char* b = std::getenv("BENCH_VALENCE_BAND"))
+    p.set(ASM_PARAM_VALENCE_BAND, std::atof(b), ASM_PARAM_TYPE_DOUBLE);
   if (std::getenv("BENCH_TRACE"))
     tuning.on_pass = [](const PassTrace& t) {
       std::printf(

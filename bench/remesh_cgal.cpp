@@ -177,7 +177,7 @@ void run_case(const std::string& shape, int level, double nodes) {
   // BENCH_VALENCE_BAND=B: ReconnectOptions::valence_band (0: the paper's
   // criterion A.1 alone, the engine before 2026-12-23).
   if (const char* b = std::getenv("BENCH_VALENCE_BAND"))
-    tuning.reconnect.valence_band = tuning.topology.reconnect.valence_band = std::atof(b);
+    p.set(ASM_PARAM_VALENCE_BAND, std::atof(b), ASM_PARAM_TYPE_DOUBLE);
   SurfaceMesh ours = input;
   RestructureReport r;
   Clock t0 = now();

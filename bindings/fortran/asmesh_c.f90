@@ -74,7 +74,8 @@ module asmesh_c
   integer(c_int32_t), parameter :: ASM_PARAM_BEM_MAX_ITERATIONS = 14
   integer(c_int32_t), parameter :: ASM_PARAM_NORMAL_VELOCITY = 15
   integer(c_int32_t), parameter :: ASM_PARAM_FEATURES = 16
-  integer(c_int32_t), parameter :: ASM_PARAM_COUNT_ = 17
+  integer(c_int32_t), parameter :: ASM_PARAM_VALENCE_BAND = 17
+  integer(c_int32_t), parameter :: ASM_PARAM_COUNT_ = 18
   integer(c_int32_t), parameter :: ASM_PARAM_TYPE_DOUBLE = 1
   integer(c_int32_t), parameter :: ASM_PARAM_TYPE_INT = 2
 

@@ -142,7 +142,8 @@ typedef struct asm_params asm_params;
 #define ASM_PARAM_BEM_MAX_ITERATIONS 14 /**< int, cap on the drop solver's iterations */
 #define ASM_PARAM_NORMAL_VELOCITY 15 /**< int, 1 = move nodes with n (n . u) only; 0 = with u */
 #define ASM_PARAM_FEATURES 16        /**< int, 1 = keep sharp edges, corners and cone points; 0 */
-#define ASM_PARAM_COUNT_ 17          /**< one past the last key (internal) */
+#define ASM_PARAM_VALENCE_BAND 17    /**< double, reconnection's offset towards Nc 6; 0.25 (0 = A.1 alone) */
+#define ASM_PARAM_COUNT_ 18          /**< one past the last key (internal) */
 
 #define ASM_PARAM_TYPE_DOUBLE 1
 #define ASM_PARAM_TYPE_INT 2
@@ -517,7 +518,9 @@ typedef struct asm_restructure_report {
  * Input with nodes of Nc < 5 or poor angles is repaired first. Fields are
  * interpolated at new nodes; ASM_FIELD_CONSERVED fields keep their surface
  * integral. Parameters: ALPHA, MAX_LENGTH, EPSILON, RELAX_STEP,
- * GAP_COEFFICIENT, MAX_PASSES, MAX_THREADS, MAX_VERTICES, FEATURES. With
+ * GAP_COEFFICIENT, MAX_PASSES, MAX_THREADS, MAX_VERTICES, FEATURES,
+ * VALENCE_BAND (where a flip moves the valences of its four nodes towards 6,
+ * criterion A.1 with that offset in its margin; 0 = the paper's A.1). With
  * ASM_PARAM_FEATURES = 1 (experimental) the nodes the fits do not resolve
  * (sharp edges, corners, cone points) and their neighbours stay where they
  * are, and edges between them stay on the input's polyhedron: a CAD part

@@ -54,6 +54,11 @@ constexpr ParamSpec kSpecs[] = {
     {ASM_PARAM_FEATURES, "features", ASM_PARAM_TYPE_INT, 0, 0, 1,
      "1 = asm_restructure keeps the nodes its fits do not resolve (sharp edges, corners, cone "
      "points of CAD or scanned input) in place; 0 = such input is refined or refused"},
+    // 0.25 by default: refinements keep no Nc 5-7 pairs of their additions
+    // (docs/remesher.md, "Valence band"); 0 is the paper's criterion.
+    {ASM_PARAM_VALENCE_BAND, "valence_band", ASM_PARAM_TYPE_DOUBLE, 0.25, 0.0, 1.0,
+     "offset in the margin (s1 + s2 - l) / l of reconnection criterion (A.1) in favour of "
+     "flips that move the valences of their four nodes towards 6; 0 = (A.1) alone"},
 };
 
 }  // namespace

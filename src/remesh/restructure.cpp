@@ -255,6 +255,7 @@ RestructureReport restructure(SurfaceMesh& mesh, const Params& params,
   const std::int64_t max_passes = params.get_int(ASM_PARAM_MAX_PASSES);
   const std::int64_t max_vertices = params.get_int(ASM_PARAM_MAX_VERTICES);
   const bool features = params.get_int(ASM_PARAM_FEATURES) != 0;
+  const double valence_band = params.get(ASM_PARAM_VALENCE_BAND);
   check_positive(alpha, "alpha");
   check_positive(eps, "epsilon");
   check_positive(step, "relax_step");
@@ -376,6 +377,7 @@ RestructureReport restructure(SurfaceMesh& mesh, const Params& params,
   }
 
   TopologyOptions topo = tuning.topology;
+  topo.reconnect.valence_band = valence_band;  // (the key decides, not the tuning)
   topo.local.step = step;
   topo.local.epsilon = eps;
   // Additions stop at MAX_VERTICES and at a runaway bound: N ~ integral of
@@ -388,6 +390,7 @@ RestructureReport restructure(SurfaceMesh& mesh, const Params& params,
       std::min<double>(std::min<std::int64_t>(max_vertices, 2000000000),
                        std::max<double>(runaway, static_cast<double>(work.vertex_count()))));
   ReconnectOptions rec = tuning.reconnect;
+  rec.valence_band = valence_band;
   OperationScratch scratch;
 
   // One pass: relaxation (eq. 9, 11) with a reconnection sweep (A.1) every

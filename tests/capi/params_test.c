@@ -32,6 +32,7 @@ static const key_info keys[] = {
     {ASM_PARAM_BEM_MAX_ITERATIONS, "bem_max_iterations", ASM_PARAM_TYPE_INT, 200},
     {ASM_PARAM_NORMAL_VELOCITY, "normal_velocity", ASM_PARAM_TYPE_INT, 1},
     {ASM_PARAM_FEATURES, "features", ASM_PARAM_TYPE_INT, 0},
+    {ASM_PARAM_VALENCE_BAND, "valence_band", ASM_PARAM_TYPE_DOUBLE, 0.25},
 };
 #define N_KEYS (sizeof keys / sizeof keys[0])
 

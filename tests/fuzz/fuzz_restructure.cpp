@@ -221,6 +221,8 @@ asm_params* params_from(Input& in) {
       // (A bit of b1 that MAX_PASSES leaves: inputs found before it keep
       // their decoding where it is clear.)
       asm_params_set_int(p, ASM_PARAM_FEATURES, (b1 >> 2) & 1),
+      // (Another free bit of b1: the paper's criterion alone, or the band.)
+      asm_params_set_double(p, ASM_PARAM_VALENCE_BAND, (b1 >> 3) & 1 ? 0.0 : 0.25),
   };
   for (asm_status s : st)
     if (s != ASM_OK) fuzz::fuzz_fail("setting a parameter within its bounds failed", s);
@@ -265,7 +267,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const int32_t keys[] = {
         ASM_PARAM_MAX_PASSES,   ASM_PARAM_ALPHA,       ASM_PARAM_GAP_COEFFICIENT,
         ASM_PARAM_EPSILON,      ASM_PARAM_RELAX_STEP,  ASM_PARAM_MAX_LENGTH,
-        ASM_PARAM_MAX_VERTICES, ASM_PARAM_MAX_THREADS, ASM_PARAM_FEATURES};
+        ASM_PARAM_MAX_VERTICES, ASM_PARAM_MAX_THREADS, ASM_PARAM_FEATURES,
+        ASM_PARAM_VALENCE_BAND};
     std::fprintf(stderr, "params:");
     for (int32_t key : keys) {
       int32_t type = 0;

@@ -4,7 +4,11 @@
 // and what it does for a refinement's valences and edge spread.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
+#include <string>
+
+#include "asmesh/asmesh.h"
 
 #include "core/generators.hpp"
 #include "remesh/node_state.hpp"
@@ -106,12 +110,11 @@ TEST(RemeshReconnect, NoFlipOfTheBandIsUndoneByTheReverseTest) {
 // 98.6 % Nc 5-7 on 2026-12-23, Release; 0.113 and 98.7 % in the sanitizers'
 // build); with the band 0.095 / 0.104 and 100 %.
 TEST(RemeshReconnect, BandGivesARefinementRegularValences) {
-  RestructureTuning paper;
-  paper.reconnect.valence_band = 0;
-  paper.topology.reconnect.valence_band = 0;
+  Params paper = test::params(0.2);
+  paper.set(ASM_PARAM_VALENCE_BAND, 0, ASM_PARAM_TYPE_DOUBLE);
   SurfaceMesh a = make_sphere(2, 1.0, Vec3::Zero()), b = a;
   RestructureReport ra, rb;
-  ra = restructure(a, test::params(0.2), {}, paper, &ra);
+  ra = restructure(a, paper, {}, {}, &ra);
   rb = restructure(b, test::params(0.2), {}, {}, &rb);
   ASSERT_TRUE(ra.converged && rb.converged) << test::describe(ra) << "\n" << test::describe(rb);
   const test::Quality qa = test::quality(a, 0.2), qb = test::quality(b, 0.2);
@@ -119,6 +122,22 @@ TEST(RemeshReconnect, BandGivesARefinementRegularValences) {
   EXPECT_GT(qb.frac_nc_5_7, qa.frac_nc_5_7) << test::describe(qa) << test::describe(qb);
   EXPECT_LT(qb.std_ratio, qa.std_ratio) << test::describe(qa) << test::describe(qb);
   EXPECT_NEAR(b.vertex_count(), a.vertex_count(), 0.03 * a.vertex_count());
+}
+
+TEST(RemeshReconnect, ValenceBandKeyHasItsBoundsAndDefault) {
+  asm_params* p = nullptr;
+  ASSERT_EQ(asm_params_create(&p), ASM_OK);
+  double v = -1;
+  EXPECT_EQ(asm_params_get_double(&v, p, ASM_PARAM_VALENCE_BAND), ASM_OK);
+  EXPECT_EQ(v, ReconnectOptions{}.valence_band);
+  for (double bad : {-0.01, 1.01, std::nan("")}) {
+    EXPECT_EQ(asm_params_set_double(p, ASM_PARAM_VALENCE_BAND, bad), ASM_E_INVALID_ARGUMENT) << bad;
+    EXPECT_NE(std::string(asm_last_error()).find("valence_band"), std::string::npos);
+  }
+  EXPECT_EQ(asm_params_get_double(&v, p, ASM_PARAM_VALENCE_BAND), ASM_OK);
+  EXPECT_EQ(v, 0.25);  // unchanged by the refused values
+  EXPECT_EQ(asm_params_set_double(p, ASM_PARAM_VALENCE_BAND, 0.0), ASM_OK);
+  asm_params_destroy(p);
 }
 
 }  // namespace

@@ -49,6 +49,7 @@ struct RemeshOptions {
   double epsilon = 0.05;
   int64_t max_passes = 100;
   bool features = false;
+  double valence_band = 0.25;
   bool json = false;
 };
 
@@ -73,6 +74,7 @@ void run(const RemeshOptions& o) {
   params.set_double(ASM_PARAM_EPSILON, o.epsilon);
   params.set_int(ASM_PARAM_MAX_PASSES, o.max_passes);
   params.set_int(ASM_PARAM_FEATURES, o.features ? 1 : 0);
+  params.set_double(ASM_PARAM_VALENCE_BAND, o.valence_band);
   // The output's extension is checked before the (possibly long) run.
   const std::string ext = extension_of(o.out.path);
   if (o.out.quantization != 0 && ext != "drc" && ext != "draco")
@@ -175,6 +177,10 @@ void register_remesh(CLI::App& app) {
   sub->add_flag("--features", o.features,
                 "Keep the nodes the surface fits do not resolve (sharp edges, corners, cone points "
                 "of CAD or scanned input) in place instead of refining or refusing them");
+  sub->add_option("--valence-band", o.valence_band,
+                  "Offset of reconnection criterion (A.1) in favour of flips towards Nc 6; 0 = "
+                  "the paper's criterion alone")
+      ->type_name("B");
   sub->add_flag("--json", o.json, "Print one JSON object instead (keys: docs/cli.md)");
   sub->callback([opts] { run(*opts); });
 }

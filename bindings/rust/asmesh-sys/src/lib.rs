@@ -64,7 +64,8 @@ pub const ASM_PARAM_BEM_TOLERANCE: i32 = 13;
 pub const ASM_PARAM_BEM_MAX_ITERATIONS: i32 = 14;
 pub const ASM_PARAM_NORMAL_VELOCITY: i32 = 15;
 pub const ASM_PARAM_FEATURES: i32 = 16;
-pub const ASM_PARAM_COUNT_: i32 = 17;
+pub const ASM_PARAM_VALENCE_BAND: i32 = 17;
+pub const ASM_PARAM_COUNT_: i32 = 18;
 
 pub const ASM_PARAM_TYPE_DOUBLE: i32 = 1;
 pub const ASM_PARAM_TYPE_INT: i32 = 2;

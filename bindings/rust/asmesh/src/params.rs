@@ -51,6 +51,8 @@ impl Param {
     pub const NORMAL_VELOCITY: Param = Param(sys::ASM_PARAM_NORMAL_VELOCITY);
     /// int, 1 = restructuring keeps sharp edges, corners and cone points; 0
     pub const FEATURES: Param = Param(sys::ASM_PARAM_FEATURES);
+    /// double, reconnection's offset towards Nc 6 (0 = the paper's A.1); 0.25
+    pub const VALENCE_BAND: Param = Param(sys::ASM_PARAM_VALENCE_BAND);
 
     /// The library's lower-case name ("alpha", ...), `None` for an unknown key.
     pub fn name(self) -> Option<&'static str> {

@@ -157,7 +157,8 @@ fn bad_parameters() {
     expect(p.get_int(Param::ALPHA), Status::InvalidArgument, &["get_double"]);
     expect(Param(0).bounds(), Status::InvalidArgument, &[]);
     let unknown = Param(asmesh::sys::ASM_PARAM_COUNT_); // one past the last key
-    expect(unknown.kind(), Status::InvalidArgument, &["17"]);
+    let count = asmesh::sys::ASM_PARAM_COUNT_.to_string();
+    expect(unknown.kind(), Status::InvalidArgument, &[&count]);
     expect(unknown.default_double(), Status::InvalidArgument, &[]);
     expect(unknown.default_int(), Status::InvalidArgument, &[]);
 }
