@@ -36,6 +36,15 @@ class SurfaceMesh {
   /// the first offending element, or ASM_E_LIMIT past max_vertices.
   static SurfaceMesh from_data(MeshData data, std::size_t max_vertices);
 
+  /// The same surfaces renumbered: live vertex v becomes vertex_map[v]
+  /// (a bijection onto 0 .. vertex_count() - 1), and new face j is old face
+  /// faces[j].first with its corners rotated left by faces[j].second (one
+  /// entry per live face). The result equals from_data() of the permuted
+  /// arrays -- half-edges, outgoing half-edges, surface ids, fields -- without
+  /// its validation and sorting (the mesh is valid already).
+  SurfaceMesh renumbered(const std::vector<index_t>& vertex_map,
+                         const std::vector<std::pair<index_t, int>>& faces) const;
+
   /// Arrays of the live elements, in compact order (call compact() first to
   /// keep indices identical).
   MeshData to_data() const;

@@ -259,6 +259,53 @@ std::vector<index_t> SurfaceMesh::compact() {
   return vmap;
 }
 
+SurfaceMesh SurfaceMesh::renumbered(const std::vector<index_t>& vertex_map,
+                                    const std::vector<std::pair<index_t, int>>& faces) const {
+  const std::size_t nv = static_cast<std::size_t>(vertex_count());
+  const std::size_t nf = faces.size();
+  SurfaceMesh m;
+  m.pos_.resize(nv);
+  for (index_t v = 0; v < vertex_slots(); ++v)
+    if (!vertex_deleted(v)) m.pos_[vertex_map[v]] = pos_[v];
+  // Old half-edge -> new one; then the corners and twins.
+  std::vector<index_t> new_h(corner_.size(), kInvalid);
+  m.corner_.resize(3 * nf);
+  for (std::size_t j = 0; j < nf; ++j)
+    for (int i = 0; i < 3; ++i) {
+      const index_t h = 3 * faces[j].first + (i + faces[j].second) % 3;
+      new_h[h] = static_cast<index_t>(3 * j + i);
+      m.corner_[3 * j + i] = vertex_map[corner_[h]];
+    }
+  m.twin_.resize(3 * nf);
+  for (std::size_t j = 0; j < nf; ++j)
+    for (int i = 0; i < 3; ++i) {
+      const index_t h = 3 * faces[j].first + (i + faces[j].second) % 3;
+      m.twin_[3 * j + i] = new_h[twin_[h]];
+    }
+  // As build_connectivity(): each vertex's last half-edge in order.
+  m.out_.assign(nv, kInvalid);
+  m.valence_.assign(nv, 0);
+  for (index_t h = 0; h < static_cast<index_t>(3 * nf); ++h) {
+    m.out_[m.corner_[h]] = h;
+    ++m.valence_[m.corner_[h]];
+  }
+  for (const FieldData& f : fields_) {
+    FieldData g{f.name, f.components, f.flags, {}};
+    g.values.resize(nv * static_cast<std::size_t>(f.components));
+    for (index_t v = 0; v < vertex_slots(); ++v)
+      if (!vertex_deleted(v))
+        std::copy_n(f.values.begin() + static_cast<std::ptrdiff_t>(v) * f.components,
+                    f.components,
+                    g.values.begin() + static_cast<std::ptrdiff_t>(vertex_map[v]) * f.components);
+    m.fields_.push_back(std::move(g));
+  }
+  m.metadata_ = metadata_;
+  m.live_vertices_ = static_cast<index_t>(nv);
+  m.live_faces_ = static_cast<index_t>(nf);
+  m.recompute_surfaces();
+  return m;
+}
+
 std::string SurfaceMesh::check_consistency() const {
   std::ostringstream os;
   index_t nlive = 0, flive = 0;

@@ -1,10 +1,10 @@
 #include "remesh/reorder.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <numeric>
 
-#include "core/error.hpp"
 
 namespace asmesh {
 
@@ -19,6 +19,26 @@ std::uint64_t spread(std::uint64_t x) {
   x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
   x = (x | x << 2) & 0x1249249249249249ULL;
   return x;
+}
+
+// What SurfaceMesh::from_data() would refuse in a mesh whose connectivity
+// is valid (the renumbering was built from such arrays before, and skipped
+// where they were refused): a non-finite position, a triangle of zero area
+// by its test, a surface of no positive volume.
+bool acceptable(const SurfaceMesh& m) {
+  for (index_t v = 0; v < m.vertex_slots(); ++v)
+    if (!m.position(v).allFinite()) return false;
+  for (index_t f = 0; f < m.face_slots(); ++f) {
+    const Vec3 n = m.face_area_vector(f);
+    const Vec3 &p0 = m.position(m.corner(f, 0)), &p1 = m.position(m.corner(f, 1)),
+               &p2 = m.position(m.corner(f, 2));
+    const double lmax2 =
+        std::max({(p1 - p0).squaredNorm(), (p2 - p1).squaredNorm(), (p0 - p2).squaredNorm()});
+    if (!(n.norm() > 1e-14 * lmax2)) return false;
+  }
+  for (index_t s = 0; s < m.surface_count(); ++s)
+    if (!(m.volume(s) > 0.0)) return false;
+  return true;
 }
 
 }  // namespace
@@ -57,13 +77,15 @@ std::vector<index_t> reorder_spatially(SurfaceMesh& mesh) {
   }
   if (identity) return map;  // already in order: nothing to rebuild
 
-  MeshData d;
-  d.xyz.resize(3 * key.size());
-  for (std::size_t i = 0; i < key.size(); ++i)
-    for (int c = 0; c < 3; ++c) d.xyz[3 * i + c] = mesh.position(key[i].second)[c];
   // Faces by their smallest new corner (then the others), each rotated to
-  // start there: the faces of a node lie near it in memory too.
-  std::vector<std::array<index_t, 3>> tris;
+  // start there: the faces of a node lie near it in memory too. (No two
+  // faces have the same corners: the order is total.)
+  struct Face {
+    std::array<index_t, 3> t;
+    index_t f;
+    int rotation;
+  };
+  std::vector<Face> tris;
   tris.reserve(static_cast<std::size_t>(mesh.face_count()));
   for (index_t f = 0; f < mesh.face_slots(); ++f) {
     if (mesh.face_deleted(f)) continue;
@@ -71,25 +93,14 @@ std::vector<index_t> reorder_spatially(SurfaceMesh& mesh) {
                                 map[mesh.corner(f, 2)]};
     const int k = static_cast<int>(std::min_element(t.begin(), t.end()) - t.begin());
     std::rotate(t.begin(), t.begin() + k, t.end());
-    tris.push_back(t);
+    tris.push_back({t, f, k});
   }
-  std::sort(tris.begin(), tris.end());
-  d.tri.reserve(3 * tris.size());
-  for (const auto& t : tris) d.tri.insert(d.tri.end(), t.begin(), t.end());
-  for (const FieldData& f : mesh.fields()) {
-    FieldData g{f.name, f.components, f.flags, {}};
-    g.values.resize(key.size() * static_cast<std::size_t>(f.components));
-    for (std::size_t i = 0; i < key.size(); ++i)
-      std::copy_n(f.values.begin() + static_cast<std::ptrdiff_t>(key[i].second) * f.components,
-                  f.components, g.values.begin() + static_cast<std::ptrdiff_t>(i) * f.components);
-    d.fields.push_back(std::move(g));
-  }
-  d.metadata = mesh.metadata();
-  try {
-    mesh = SurfaceMesh::from_data(std::move(d), key.size() + 1);
-  } catch (const Error&) {
-    return {};
-  }
+  std::sort(tris.begin(), tris.end(), [](const Face& a, const Face& b) { return a.t < b.t; });
+  std::vector<std::pair<index_t, int>> faces(tris.size());
+  for (std::size_t j = 0; j < tris.size(); ++j) faces[j] = {tris[j].f, tris[j].rotation};
+  SurfaceMesh renumbered = mesh.renumbered(map, faces);
+  if (!acceptable(renumbered)) return {};  // (transiently degenerate: left as it is)
+  mesh = std::move(renumbered);
   return map;
 }
 
