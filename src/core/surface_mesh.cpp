@@ -71,13 +71,7 @@ SurfaceMesh SurfaceMesh::from_data(MeshData data, std::size_t max_vertices) {
     m.pos_[v] = Vec3(data.xyz[3 * v], data.xyz[3 * v + 1], data.xyz[3 * v + 2]);
   m.corner_ = std::move(data.tri);
   for (std::size_t t = 0; t < nt; ++t) {
-    const Vec3 n = m.face_area_vector(static_cast<index_t>(t));
-    const Vec3& p0 = m.pos_[m.corner_[3 * t]];
-    const Vec3& p1 = m.pos_[m.corner_[3 * t + 1]];
-    const Vec3& p2 = m.pos_[m.corner_[3 * t + 2]];
-    const double lmax2 =
-        std::max({(p1 - p0).squaredNorm(), (p2 - p1).squaredNorm(), (p0 - p2).squaredNorm()});
-    if (!(n.norm() > 1e-14 * lmax2))
+    if (m.face_degenerate(static_cast<index_t>(t)))
       fail(ASM_E_INVALID_MESH, "triangle ", t, " is degenerate: its area is zero (vertices ",
            m.corner_[3 * t], ", ", m.corner_[3 * t + 1], ", ", m.corner_[3 * t + 2],
            " are collinear or coincide)");
@@ -199,6 +193,15 @@ MeshData SurfaceMesh::to_data() const {
   return d;
 }
 
+bool SurfaceMesh::face_degenerate(index_t f) const {
+  const Vec3& p0 = pos_[corner_[3 * f]];
+  const Vec3& p1 = pos_[corner_[3 * f + 1]];
+  const Vec3& p2 = pos_[corner_[3 * f + 2]];
+  const double lmax2 =
+      std::max({(p1 - p0).squaredNorm(), (p2 - p1).squaredNorm(), (p0 - p2).squaredNorm()});
+  return !(face_area_vector(f).norm() > 1e-14 * lmax2);
+}
+
 void SurfaceMesh::set_positions_checked(const double* xyz) {
   static const char* axis[3] = {"x", "y", "z"};
   std::vector<Vec3> p(pos_.size());
@@ -213,12 +216,7 @@ void SurfaceMesh::set_positions_checked(const double* xyz) {
   try {
     for (index_t f = 0; f < face_slots(); ++f) {
       if (face_deleted(f)) continue;
-      const Vec3& p0 = pos_[corner_[3 * f]];
-      const Vec3& p1 = pos_[corner_[3 * f + 1]];
-      const Vec3& p2 = pos_[corner_[3 * f + 2]];
-      const double lmax2 =
-          std::max({(p1 - p0).squaredNorm(), (p2 - p1).squaredNorm(), (p0 - p2).squaredNorm()});
-      if (!(face_area_vector(f).norm() > 1e-14 * lmax2))
+      if (face_degenerate(f))
         fail(ASM_E_INVALID_MESH, "the new positions make triangle ", f,
              " degenerate (zero area; vertices ", corner_[3 * f], ", ", corner_[3 * f + 1], ", ",
              corner_[3 * f + 2], ")");

@@ -108,6 +108,9 @@ class SurfaceMesh {
   /// (x1 - x0) x (x2 - x0): twice the area along the outward normal.
   Vec3 face_area_vector(index_t f) const;
   double face_area(index_t f) const { return 0.5 * face_area_vector(f).norm(); }
+  /// asm_mesh_create's rule: the area vector no longer than 1e-14 times the
+  /// longest edge squared (or not finite).
+  bool face_degenerate(index_t f) const;
   /// Area, volume, centroid of one surface (or all, surface < 0).
   double area(index_t surface) const;
   double volume(index_t surface) const;

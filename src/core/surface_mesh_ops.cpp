@@ -8,6 +8,22 @@
 
 namespace asmesh {
 
+namespace {
+
+// A field's values moved to the new vertex indices of `vmap` (kInvalid:
+// dropped), n vertices in all.
+std::vector<double> permuted_values(const FieldData& f, const std::vector<index_t>& vmap,
+                                    std::size_t n) {
+  std::vector<double> vals(n * static_cast<std::size_t>(f.components));
+  for (std::size_t v = 0; v < vmap.size(); ++v)
+    if (vmap[v] != kInvalid)
+      std::copy_n(f.values.begin() + static_cast<std::ptrdiff_t>(v * f.components), f.components,
+                  vals.begin() + static_cast<std::ptrdiff_t>(vmap[v]) * f.components);
+  return vals;
+}
+
+}  // namespace
+
 index_t SurfaceMesh::add_vertex(const Vec3& p, index_t surface) {
   const index_t v = vertex_slots();
   pos_.push_back(p);
@@ -239,14 +255,7 @@ std::vector<index_t> SurfaceMesh::compact() {
         corner[3 * fmap[f] + k] = vmap[corner_[3 * f + k]];
         twin[3 * fmap[f] + k] = 3 * fmap[face_of(t)] + t % 3;
       }
-  for (FieldData& fd : fields_) {
-    std::vector<double> vals(static_cast<std::size_t>(n) * fd.components);
-    for (index_t v = 0; v < nv; ++v)
-      if (vmap[v] != kInvalid)
-        std::copy_n(fd.values.begin() + std::size_t(v) * fd.components, fd.components,
-                    vals.begin() + std::size_t(vmap[v]) * fd.components);
-    fd.values.swap(vals);
-  }
+  for (FieldData& fd : fields_) fd.values = permuted_values(fd, vmap, static_cast<std::size_t>(n));
   pos_.swap(pos);
   out_.swap(out);
   surface_.swap(surf);
@@ -289,16 +298,8 @@ SurfaceMesh SurfaceMesh::renumbered(const std::vector<index_t>& vertex_map,
     m.out_[m.corner_[h]] = h;
     ++m.valence_[m.corner_[h]];
   }
-  for (const FieldData& f : fields_) {
-    FieldData g{f.name, f.components, f.flags, {}};
-    g.values.resize(nv * static_cast<std::size_t>(f.components));
-    for (index_t v = 0; v < vertex_slots(); ++v)
-      if (!vertex_deleted(v))
-        std::copy_n(f.values.begin() + static_cast<std::ptrdiff_t>(v) * f.components,
-                    f.components,
-                    g.values.begin() + static_cast<std::ptrdiff_t>(vertex_map[v]) * f.components);
-    m.fields_.push_back(std::move(g));
-  }
+  for (const FieldData& f : fields_)
+    m.fields_.push_back({f.name, f.components, f.flags, permuted_values(f, vertex_map, nv)});
   m.metadata_ = metadata_;
   m.live_vertices_ = static_cast<index_t>(nv);
   m.live_faces_ = static_cast<index_t>(nf);

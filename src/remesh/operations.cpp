@@ -147,6 +147,19 @@ long add_nodes(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeState& state,
   return added;
 }
 
+double ccw_min_angle(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                     const Eigen::Vector2d& c) {
+  const Eigen::Vector2d u = b - a, w = c - a;
+  if (!(u.x() * w.y() - u.y() * w.x() > 0)) return -1.0;
+  const Eigen::Vector2d p[3] = {a, b, c};
+  double m = 1e300;
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector2d e1 = p[(k + 1) % 3] - p[k], e2 = p[(k + 2) % 3] - p[k];
+    m = std::min(m, std::atan2(std::abs(e1.x() * e2.y() - e1.y() * e2.x()), e1.dot(e2)));
+  }
+  return m;
+}
+
 bool best_fill(const SurfaceMesh& mesh, index_t v, const Vec3& normal,
                const std::vector<index_t>& ring, std::vector<std::array<index_t, 3>>& fill,
                int min_valence) {
@@ -177,16 +190,12 @@ bool best_fill(const SurfaceMesh& mesh, index_t v, const Vec3& normal,
           ok = false;
       }
       if (!ok) break;
-      const Eigen::Vector2d u = q[t[1]] - q[t[0]], w = q[t[2]] - q[t[0]];
-      if (!(u.x() * w.y() - u.y() * w.x() > 0)) {  // inverted in the tangent plane
+      const double ang = ccw_min_angle(q[t[0]], q[t[1]], q[t[2]]);
+      if (!(ang >= 0)) {  // inverted in the tangent plane
         ok = false;
         break;
       }
-      for (int k = 0; k < 3; ++k) {
-        const Eigen::Vector2d e1 = q[t[(k + 1) % 3]] - q[t[k]], e2 = q[t[(k + 2) % 3]] - q[t[k]];
-        const double ang = std::atan2(std::abs(e1.x() * e2.y() - e1.y() * e2.x()), e1.dot(e2));
-        min_angle = std::min(min_angle, ang);
-      }
+      min_angle = std::min(min_angle, ang);
     }
     if (!ok) continue;
     // Ring node i loses its edge to v and gains (triangles at i) - 1 diagonals.

@@ -79,6 +79,10 @@ long subtract_nodes(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeState& s
                     Targets& targets, const TopologyOptions& options, OperationScratch& scratch,
                     Activity& activity, const std::vector<index_t>& nodes);
 
+/// The least angle of the plane triangle (a, b, c), or -1 if it is not
+/// counter-clockwise (inverted or flat): what a fill of a ring maximises.
+double ccw_min_angle(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c);
+
 /// The triangulation of the hole left by removing v (its one ring `ring`,
 /// counter-clockwise) that maximises the minimum angle in v's tangent plane,
 /// subject to every ring node keeping Nc >= min_valence and no edge being

@@ -28,14 +28,8 @@ std::uint64_t spread(std::uint64_t x) {
 bool acceptable(const SurfaceMesh& m) {
   for (index_t v = 0; v < m.vertex_slots(); ++v)
     if (!m.position(v).allFinite()) return false;
-  for (index_t f = 0; f < m.face_slots(); ++f) {
-    const Vec3 n = m.face_area_vector(f);
-    const Vec3 &p0 = m.position(m.corner(f, 0)), &p1 = m.position(m.corner(f, 1)),
-               &p2 = m.position(m.corner(f, 2));
-    const double lmax2 =
-        std::max({(p1 - p0).squaredNorm(), (p2 - p1).squaredNorm(), (p0 - p2).squaredNorm()});
-    if (!(n.norm() > 1e-14 * lmax2)) return false;
-  }
+  for (index_t f = 0; f < m.face_slots(); ++f)
+    if (m.face_degenerate(f)) return false;
   for (index_t s = 0; s < m.surface_count(); ++s)
     if (!(m.volume(s) > 0.0)) return false;
   return true;

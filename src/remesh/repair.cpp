@@ -75,6 +75,24 @@ bool pushed_through(const SurfaceMesh& mesh, index_t v) {
   return folded;
 }
 
+// pushed_through() anywhere, with one area vector per face (this scan runs
+// on every call, a time step's restructuring included).
+bool any_pushed_through(const SurfaceMesh& mesh) {
+  std::vector<Vec3> area(static_cast<std::size_t>(mesh.face_slots()));
+  std::vector<Vec3> star(static_cast<std::size_t>(mesh.vertex_slots()), Vec3::Zero());
+  for (index_t f = 0; f < mesh.face_slots(); ++f) {
+    if (mesh.face_deleted(f)) continue;
+    area[f] = mesh.face_area_vector(f);
+    for (int k = 0; k < 3; ++k) star[mesh.corner(f, k)] += area[f];
+  }
+  for (index_t f = 0; f < mesh.face_slots(); ++f) {
+    if (mesh.face_deleted(f)) continue;
+    for (int k = 0; k < 3; ++k)
+      if (!(area[f].dot(star[mesh.corner(f, k)]) > 0)) return true;
+  }
+  return false;
+}
+
 // The triangulation of the ring polygon (counter-clockwise about `normal`)
 // that maximises the least angle in the plane normal to `normal`, every
 // triangle counter-clockwise and no diagonal an edge of the mesh already:
@@ -92,17 +110,6 @@ bool fill_ring(const SurfaceMesh& mesh, const Vec3& normal, const std::vector<in
   auto usable = [&](int a, int b) {  // a side, or a diagonal not in the mesh
     return b - a == 1 || (a == 0 && b == n - 1) || mesh.find_halfedge(ring[a], ring[b]) == kInvalid;
   };
-  auto min_angle = [&](int a, int b, int c) {
-    const int id[3] = {a, b, c};
-    const Eigen::Vector2d u = q[b] - q[a], w = q[c] - q[a];
-    if (!(u.x() * w.y() - u.y() * w.x() > 0)) return -1.0;  // not counter-clockwise
-    double m = 1e300;
-    for (int k = 0; k < 3; ++k) {
-      const Eigen::Vector2d e1 = q[id[(k + 1) % 3]] - q[id[k]], e2 = q[id[(k + 2) % 3]] - q[id[k]];
-      m = std::min(m, std::atan2(std::abs(e1.x() * e2.y() - e1.y() * e2.x()), e1.dot(e2)));
-    }
-    return m;
-  };
   std::vector<double> best(static_cast<std::size_t>(n * n), -1.0);
   std::vector<int> split(static_cast<std::size_t>(n * n), -1);
   for (int i = 0; i + 1 < n; ++i) best[i * n + i + 1] = 1e300;
@@ -111,7 +118,7 @@ bool fill_ring(const SurfaceMesh& mesh, const Vec3& normal, const std::vector<in
       const int j = i + len;
       if (!usable(i, j)) continue;
       for (int k = i + 1; k < j; ++k) {
-        const double v = std::min({best[i * n + k], best[k * n + j], min_angle(i, k, j)});
+        const double v = std::min({best[i * n + k], best[k * n + j], ccw_min_angle(q[i], q[k], q[j])});
         if (v > best[i * n + j]) {
           best[i * n + j] = v;
           split[i * n + j] = k;
@@ -245,10 +252,7 @@ long raise_to_five(SurfaceMesh& mesh, bool keep_shape) {
 
 long repair_valence(SurfaceMesh& mesh, bool keep_shape) {
   check_node_counts(mesh);
-  bool folded = false;
-  for (index_t v = 0; v < mesh.vertex_slots() && !folded; ++v)
-    folded = !mesh.vertex_deleted(v) && pushed_through(mesh, v);
-  if (folded) {
+  if (any_pushed_through(mesh)) {
     // Where the removals leave a mesh no flip or removal can raise to Nc
     // >= 5 (a coarse input: they cascade), the input is repaired without
     // them, as it was before they were made.

@@ -94,11 +94,7 @@ std::string output_problem(const SurfaceMesh& work, const FrozenSurface& frozen,
   for (index_t f = 0; f < work.face_slots(); ++f) {
     if (work.face_deleted(f)) continue;
     const Vec3 a = work.face_area_vector(f);
-    const Vec3 &p0 = work.position(work.corner(f, 0)), &p1 = work.position(work.corner(f, 1)),
-               &p2 = work.position(work.corner(f, 2));
-    const double lmax2 =
-        std::max({(p1 - p0).squaredNorm(), (p2 - p1).squaredNorm(), (p0 - p2).squaredNorm()});
-    if (!(a.norm() > 1e-14 * lmax2)) {  // asm_mesh_create's rule (core/surface_mesh.cpp)
+    if (work.face_degenerate(f)) {  // asm_mesh_create's rule
       os << "a triangle is degenerate (zero area)";
       return os.str();
     }

@@ -753,6 +753,9 @@ for k in bad:
     print("%s: remesh %r, info %r" % (k, r[k], i[k]), file=sys.stderr)
 sys.exit(1 if bad else 0)
 PY
+  # The paper's reconnection criterion alone (ASM_PARAM_VALENCE_BAND = 0).
+  expect_ok "$bin" remesh s3.ply r0.ply --alpha 0.3 --valence-band 0 --json
+  check_json out.txt 'j["converged"] is True and abs(j["vertices"] - 162) <= 0.05 * 162'
   # Text output.
   expect_ok "$bin" remesh s3.ply r2.obj --alpha 0.3
   grep -q "converged" out.txt || fail "remesh text does not say converged: $(cat out.txt)"
@@ -825,6 +828,8 @@ case_remesh_usage() {
   expect_error 2 'max_passes' "$bin" remesh s2.ply r.ply --alpha 0.2 --max-passes 0
   expect_error 2 'max_length' "$bin" remesh s2.ply r.ply --alpha 0.2 --max-length -1
   expect_error 2 'gap_coefficient' "$bin" remesh s2.ply r.ply --alpha 0.2 --gap-coefficient -1
+  expect_error 2 'valence_band' "$bin" remesh s2.ply r.ply --alpha 0.2 --valence-band -0.1
+  expect_error 2 'valence_band' "$bin" remesh s2.ply r.ply --alpha 0.2 --valence-band 2
   expect_error 2 'ascii' "$bin" remesh s2.ply r.off --alpha 0.2 --ascii
   expect_error 1 'nope\.ply' "$bin" remesh nope.ply r.ply --alpha 0.2
   [ ! -e r.ply ] && [ ! -e r.off ] || fail "a refused remesh wrote a file"
