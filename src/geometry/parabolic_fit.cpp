@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <type_traits>
 
 namespace asmesh {
 
@@ -49,25 +50,22 @@ void set_placeholder(FitResult& r, const Vec3& x0, const Vec3& normal_guess) {
   r.dir_max = r.fit.t2;
 }
 
-// Solves the K x K symmetric system M y = rhs (row-major, kMaxK columns,
-// both overwritten) after equilibration to a unit diagonal, by Cholesky by
-// hand (a fixed-size Eigen LDLT of 9 or more trips GCC 12's
-// maybe-uninitialized). pivot_ratio: smallest over largest Cholesky pivot
-// of the equilibrated matrix, about its reciprocal condition number. False
-// on a non-positive diagonal or pivot, or a non-finite y.
 constexpr int kMaxK = 10;
-bool solve_spd(double (*M)[kMaxK], double* rhs, double* y, int K, double& pivot_ratio) {
-  double sc[kMaxK];
-  pivot_ratio = 0;
+
+// Equilibrates the K x K symmetric M (row-major, kMaxK columns, the lower
+// triangle read) to a unit diagonal and factors it in place, M = L L^T (L
+// in the lower triangle). sc: the equilibration, pmin / pmax: the least and
+// largest pivot. False on a non-positive diagonal or pivot.
+template <int K>
+bool equilibrated_cholesky(double (*M)[kMaxK], double* sc, double& pmin, double& pmax) {
   for (int i = 0; i < K; ++i) {
     if (!(M[i][i] > 0) || !std::isfinite(M[i][i])) return false;
     sc[i] = 1 / std::sqrt(M[i][i]);
   }
-  for (int i = 0; i < K; ++i) {
-    rhs[i] *= sc[i];
-    for (int k = 0; k < K; ++k) M[i][k] *= sc[i] * sc[k];
-  }
-  double pmin = std::numeric_limits<double>::infinity(), pmax = 0;
+  for (int i = 0; i < K; ++i)
+    for (int k = 0; k <= i; ++k) M[i][k] *= sc[i] * sc[k];
+  pmin = std::numeric_limits<double>::infinity();
+  pmax = 0;
   for (int j = 0; j < K; ++j) {  // lower Cholesky factor in place
     double d = M[j][j];
     for (int k = 0; k < j; ++k) d -= M[j][k] * M[j][k];
@@ -81,17 +79,93 @@ bool solve_spd(double (*M)[kMaxK], double* rhs, double* y, int K, double& pivot_
       M[i][j] = t / M[j][j];
     }
   }
-  pivot_ratio = pmin / pmax;
+  return true;
+}
+
+// y = (L L^T)^-1 rhs for the factor of equilibrated_cholesky.
+template <int K>
+void cholesky_solve(const double (*L)[kMaxK], const double* rhs, double* y) {
   for (int i = 0; i < K; ++i) {
     double t = rhs[i];
-    for (int k = 0; k < i; ++k) t -= M[i][k] * y[k];
-    y[i] = t / M[i][i];
+    for (int k = 0; k < i; ++k) t -= L[i][k] * y[k];
+    y[i] = t / L[i][i];
   }
   for (int i = K - 1; i >= 0; --i) {
     double t = y[i];
-    for (int k = i + 1; k < K; ++k) t -= M[k][i] * y[k];
-    y[i] = t / M[i][i];
+    for (int k = i + 1; k < K; ++k) t -= L[k][i] * y[k];
+    y[i] = t / L[i][i];
   }
+}
+
+// Solves the K x K symmetric system M y = rhs (row-major, kMaxK columns,
+// the lower triangle read; M is overwritten) after equilibration to a unit
+// diagonal, by Cholesky by hand (a fixed-size Eigen LDLT of 9 or more trips
+// GCC 12's maybe-uninitialized). pivot_ratio: smallest over largest
+// Cholesky pivot of the equilibrated matrix, about its reciprocal condition
+// number. False on a non-positive diagonal or pivot, or a non-finite y.
+template <int K>
+bool solve_spd(double (*M)[kMaxK], const double* rhs, double* y, double& pivot_ratio) {
+  double sc[kMaxK], b[kMaxK], pmin = 0, pmax = 0;
+  pivot_ratio = 0;
+  if (!equilibrated_cholesky<K>(M, sc, pmin, pmax)) return false;
+  pivot_ratio = pmin / pmax;
+  for (int i = 0; i < K; ++i) b[i] = rhs[i] * sc[i];
+  cholesky_solve<K>(M, b, y);
+  bool finite = true;
+  for (int i = 0; i < K; ++i) {
+    y[i] *= sc[i];
+    finite = finite && std::isfinite(y[i]);
+  }
+  return finite;
+}
+
+// As solve_spd, with the 1-norm reciprocal condition number of the
+// equilibrated matrix, 1 / (|A|_1 |A^-1|_1), computed exactly from the
+// inverse's columns (Eigen's LDLT::rcond() estimates the same quantity; for
+// K <= 6 the K extra solves cost less than its estimator). rcond = 0 where
+// the factorisation fails.
+template <int K>
+bool solve_spd_rcond(double (*M)[kMaxK], const double* rhs, double* y, double& rcond) {
+  double sc[kMaxK], b[kMaxK], pmin = 0, pmax = 0;
+  rcond = 0;
+  // The equilibrated matrix's 1-norm (symmetric: from the lower triangle).
+  double col[kMaxK] = {};
+  for (int i = 0; i < K; ++i) {
+    if (!(M[i][i] > 0) || !std::isfinite(M[i][i])) return false;
+    sc[i] = 1 / std::sqrt(M[i][i]);
+  }
+  for (int i = 0; i < K; ++i)
+    for (int k = 0; k <= i; ++k) {
+      const double a = std::abs(M[i][k] * sc[i] * sc[k]);
+      col[k] += a;
+      if (k != i) col[i] += a;
+    }
+  const double norm = *std::max_element(col, col + K);
+  if (!equilibrated_cholesky<K>(M, sc, pmin, pmax)) return false;
+  // A^-1 = L^-T L^-1, with L^-1 (lower) by forward substitution.
+  double Li[kMaxK][kMaxK] = {};
+  for (int j = 0; j < K; ++j) {
+    Li[j][j] = 1 / M[j][j];
+    for (int i = j + 1; i < K; ++i) {
+      double t = 0;
+      for (int k = j; k < i; ++k) t -= M[i][k] * Li[k][j];
+      Li[i][j] = t / M[i][i];
+    }
+  }
+  double inv_norm = 0;
+  for (int j = 0; j < K; ++j) {
+    double s = 0;
+    for (int i = 0; i < K; ++i) {
+      double a = 0;  // (A^-1)_ij = sum over k >= max(i, j) of Li[k][i] Li[k][j]
+      for (int k = std::max(i, j); k < K; ++k) a += Li[k][i] * Li[k][j];
+      s += std::abs(a);
+    }
+    inv_norm = std::max(inv_norm, s);
+  }
+  rcond = norm > 0 && inv_norm > 0 ? 1 / (norm * inv_norm) : 0.0;
+  if (!std::isfinite(rcond)) rcond = 0;
+  for (int i = 0; i < K; ++i) b[i] = rhs[i] * sc[i];
+  cholesky_solve<K>(M, b, y);
   bool finite = true;
   for (int i = 0; i < K; ++i) {
     y[i] *= sc[i];
@@ -275,7 +349,7 @@ bool cubic_graph_normal(const LocalFit& f, const Vec3* pts, int n, Vec3& normal)
     }
   }
   double pivot_ratio = 0;
-  if (!solve_spd(M, rhs, y, K, pivot_ratio) || !(pivot_ratio >= 1e-8)) return false;
+  if (!solve_spd<K>(M, rhs, y, pivot_ratio) || !(pivot_ratio >= 1e-8)) return false;
   const double d = y[0], e = y[1];  // slopes (dimensionless)
   if (std::abs(d) > 0.1 || std::abs(e) > 0.1) return false;
   normal = (f.n - d * f.t1 - e * f.t2).normalized();
@@ -391,24 +465,28 @@ FitResult fit_paraboloid(const Vec3& x0, const Vec3* pts, int n, const Vec3& nor
     // ones and Z^2 (Z = the scaled height; the quadric term w = F + m w^2).
     double MQ[kQ][kMaxK] = {}, rhsQ[kQ] = {};
     double zmax = 0;
-    for (int j = 0; j < n; ++j) {
-      const double w = weights ? weights[j] : 1.0;
-      if (w <= 0) continue;
-      const Vec3 q = (pts[j] - x0) * inv_h;
-      const double Z = q.dot(nrm), X = q.dot(t1), Y = q.dot(t2);
-      const double phi[kQ] = {X * X,     X * Y,     Y * Y,     X,         Y,
-                              X * X * X, X * X * Y, X * Y * Y, Y * Y * Y, Z * Z};
-      const int K = use_quadric ? kQ : 5;
-      // The lower triangle only: both solvers read no other (solve_spd; the
-      // LDLT below and its L1 norm, Eigen's default Lower).
-      for (int i = 0; i < K; ++i) {
-        rhsQ[i] += w * Z * phi[i];
-        for (int k = 0; k <= i; ++k) MQ[i][k] += w * phi[i] * phi[k];
+    // (K a compile-time constant: the loops unroll.)
+    const auto accumulate = [&](auto columns) {
+      constexpr int K = decltype(columns)::value;
+      for (int j = 0; j < n; ++j) {
+        const double w = weights ? weights[j] : 1.0;
+        if (w <= 0) continue;
+        const Vec3 q = (pts[j] - x0) * inv_h;
+        const double Z = q.dot(nrm), X = q.dot(t1), Y = q.dot(t2);
+        const double phi[kQ] = {X * X,     X * Y,     Y * Y,     X,         Y,
+                                X * X * X, X * X * Y, X * Y * Y, Y * Y * Y, Z * Z};
+        // The lower triangle only: the solvers read no other.
+        for (int i = 0; i < K; ++i) {
+          rhsQ[i] += w * Z * phi[i];
+          for (int k = 0; k <= i; ++k) MQ[i][k] += w * phi[i] * phi[k];
+        }
+        zmax = std::max(zmax, std::abs(Z));
       }
-      zmax = std::max(zmax, std::abs(Z));
-    }
-    for (int i = 0; i < kQ; ++i)
-      for (int k = i + 1; k < kQ; ++k) MQ[i][k] = MQ[k][i];
+    };
+    if (use_quadric)
+      accumulate(std::integral_constant<int, kQ>{});
+    else
+      accumulate(std::integral_constant<int, 5>{});
     // The quadric fit, where the points determine it and the term stays a
     // correction (|m z| <= 1/2 at every point); else the paraboloid, for
     // this and all later iterations.
@@ -424,7 +502,7 @@ FitResult fit_paraboloid(const Vec3& x0, const Vec3* pts, int n, const Vec3& nor
       const auto kappa_h = [&] {
         return std::abs(y[0] + y[2]) + std::sqrt((y[0] - y[2]) * (y[0] - y[2]) + y[1] * y[1]);
       };
-      if (solve_spd(Mc, rc, y, kQ, ratio) && ratio >= options.min_rcond &&
+      if (solve_spd<kQ>(Mc, rc, y, ratio) && ratio >= options.min_rcond &&
           std::abs(y[kQ - 1]) * zmax <= 0.5 && kappa_h() <= options.quadric_max_kappa_h) {
         quadric_solved = true;
         coef << y[0], y[1], y[2], y[3], y[4];
@@ -435,34 +513,21 @@ FitResult fit_paraboloid(const Vec3& x0, const Vec3* pts, int n, const Vec3& nor
         use_quadric = false;
       }
     }
-    Mat5 M5;
-    Vec5 rhs5;
-    for (int i = 0; i < 5; ++i) {
-      rhs5(i) = rhsQ[i];
-      for (int k = 0; k < 5; ++k) M5(i, k) = MQ[i][k];
-    }
     if (!quadric_solved) {
       // Column equilibration (unit diagonal) before the solve and the
       // condition estimate, so that the estimate measures how well the
       // points determine the surface, not the relative size of the u^2 and
       // u columns.
-      const Vec5 diag = M5.diagonal();
-      if (!(diag.minCoeff() > 0)) {
+      double M5[kQ][kMaxK], y[5], rcond = 0;
+      std::memcpy(M5, MQ, sizeof M5);
+      const bool solved = solve_spd_rcond<5>(M5, rhsQ, y, rcond);
+      r.rcond = rcond;
+      if (!solved || !(r.rcond >= options.min_rcond)) {
         r.status = FitStatus::kIllConditioned;
         r.iterations = it;
         return r;
       }
-      const Vec5 s = diag.cwiseSqrt().cwiseInverse();
-      const Mat5 Ms = s.asDiagonal() * M5 * s.asDiagonal();
-      const Eigen::LDLT<Mat5> ldlt(Ms);
-      const double rcond = ldlt.info() == Eigen::Success && ldlt.isPositive() ? ldlt.rcond() : 0.0;
-      r.rcond = std::isfinite(rcond) ? rcond : 0.0;
-      coef = s.cwiseProduct(ldlt.solve(s.cwiseProduct(rhs5)));
-      if (!(r.rcond >= options.min_rcond) || !coef.allFinite()) {
-        r.status = FitStatus::kIllConditioned;
-        r.iterations = it;
-        return r;
-      }
+      coef << y[0], y[1], y[2], y[3], y[4];
     }
 
     fit.t1 = t1;
