@@ -19,6 +19,23 @@ constexpr double kOutside = 1e-2;
 // the triangle's longest edge of its plane.
 constexpr double kNearPlane = 0.05;
 
+// Newton's tolerance in the projections onto the corner fits, relative to
+// the point's distance from the fit's node (about an edge). The point
+// returned lies on the fitted surface whatever the tolerance (its height is
+// the fit's at the final parameters); the tolerance bounds only how far
+// along the surface it may be from the exact closest point: 1e-7 of an
+// edge, against relaxation steps of 1e-2 to 1e-1 of an edge. With the
+// default 1e-12 nearly every projection took two Newton iterations, the
+// second confirming the first to rounding; with 1e-7 seven in ten take one
+// (mean 2.00 -> 1.30 in a 1e4 refinement of the sphere; docs/remesher.md,
+// "Speed").
+ProjectOptions corner_projection() {
+  ProjectOptions o;
+  o.tol = 1e-7;
+  return o;
+}
+const ProjectOptions kCornerProjection = corner_projection();
+
 // Barycentric coordinates of the projection of p onto the plane of (a, b, c).
 // n = (b - a) x (c - a), passed where the caller needs it too.
 Vec3 barycentric(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& n) {
@@ -224,7 +241,7 @@ Vec3 FrozenSurface::blend(const Vec3& p, const SurfaceLocation& loc, Vec3* norma
       n += loc.bary[k] * mesh_.face_area_vector(f).normalized();
       continue;
     }
-    const Projection pr = project_onto_fit(geo_.fit[v], p);
+    const Projection pr = project_onto_fit(geo_.fit[v], p, kCornerProjection);
     Vec3 point = pr.point;
     const double d2 = (point - flat).squaredNorm();
     if (!(d2 <= reach2))  // far (or not finite): shortened towards the triangle

@@ -197,6 +197,12 @@ RelaxResult relax_active(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeSta
   RelaxResult r;
   std::vector<std::uint32_t>& stamp = s.eval_stamp;
   ParallelErrors errors;  // no exception may leave a region (core/parallel.hpp)
+  // The targets (A.2-A.5) follow the nodes' rho0 samples once per call and
+  // whenever the step would end the call, not after every step: within a
+  // call's few steps a node moves by a fraction of an edge and its rho0 by
+  // a fraction of that over L (docs/remesher.md, "Speed"). Convergence is
+  // declared only on targets synced to the positions it is declared at.
+  bool synced = false;
   for (;;) {
     const std::size_t slots = static_cast<std::size_t>(mesh.vertex_slots());
     if (s.speed.size() < slots) {
@@ -210,7 +216,10 @@ RelaxResult relax_active(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeSta
       s.revert.resize(slots);
       s.stepped.resize(slots, 0);
     }
-    sync_targets(mesh, state.rho0, targets, act, s.marks, s.refresh);
+    if (!synced) {
+      sync_targets(mesh, state.rho0, targets, act, s.marks, s.refresh);
+      synced = true;
+    }
     act.relax.take(mesh, s.eval);
     if (++s.round == 0) {  // wrapped: clear
       std::fill(stamp.begin(), stamp.end(), 0);
@@ -241,6 +250,12 @@ RelaxResult relax_active(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeSta
     // evaluation, which was below epsilon. (The settling nodes move only
     // along with a node above epsilon, so they cannot keep this going.)
     r.converged = !any;
+    if (r.converged && !act.retarget.empty()) {
+      // The targets lag the steps since the sync: sync them, evaluate again.
+      for (const index_t v : s.fast) act.relax.add(v);
+      synced = false;
+      continue;
+    }
     if (r.converged) break;
     if (r.iterations >= opt.max_iterations) {
       for (const index_t v : s.fast) act.relax.add(v);  // the next call goes on from here

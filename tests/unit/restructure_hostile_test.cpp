@@ -58,9 +58,13 @@ const Case kCases[] = {
     // A perturbed icosahedron whose output after two passes has a pleat (a
     // triangle standing more than 78 degrees off the surface): refused. The
     // harness decoded a cap of 1, which ran two passes until MAX_PASSES = 1
-    // came to mean one pass (then it restructures, not converged): the
-    // finding is replayed at its two passes.
-    {"pleat_icosahedron", 2, 0.2, 3.9375, 0.05, 0.25, 0.0, false},
+    // came to mean one pass (then it restructures, not converged). The
+    // finding was replayed at its two passes until the relaxation's targets
+    // began to lag its steps within a call (2026-12-23, session 10): on that
+    // trajectory the pleat forms at 4, 6, 10 and 20 passes, and 1, 2, 3, 5
+    // and 8 passes end valid and unconverged (OtherPassCaps checks the
+    // contract at each): it is replayed at 4.
+    {"pleat_icosahedron", 4, 0.2, 3.9375, 0.05, 0.25, 0.0, false},
     // A perturbed icosahedron restructured (not converged) to a valid mesh
     // on which the own fit at two nodes did not converge and points away
     // from its triangles (an oracle that trusted one corner's fit failed).
