@@ -52,12 +52,23 @@ class WorkSet {
   std::vector<index_t> list_;
 };
 
+/// Scratch of reconnect_active: when each halfedge was last tested and when
+/// a flip last changed each node's star, on one clock (a flip advances it),
+/// so that a test whose inputs have not changed since it was made in the
+/// same call is not made again: its answer would be the same.
+struct FlipClock {
+  std::vector<std::uint32_t> tested;   ///< by halfedge slot
+  std::vector<std::uint32_t> changed;  ///< by vertex slot
+  std::uint32_t now = 0;
+};
+
 struct Activity {
   WorkSet retarget;  ///< rho0 or star connectivity changed: targets (A.2-A.5) to refresh around
   WorkSet relax;     ///< velocity (eq. 9) to re-evaluate
   WorkSet flip;      ///< spokes and link edges to re-test for (A.1)
   WorkSet scan;      ///< regions (eq. 12-13) around to re-count
   WorkSet sweep;     ///< scratch of reconnect_active (kept: its flags span the mesh)
+  FlipClock clock;   ///< scratch of reconnect_active
   /// v moved or its star changed.
   void touch(index_t v) {
     retarget.add(v);

@@ -103,8 +103,7 @@ long add_nodes(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeState& state,
       for (const index_t v : s.seeds) act.scan.add(v);  // counted again next pass
       continue;
     }
-    region_of(mesh, s);
-    const RegionCount rc = count_region(mesh, targets, s.region, s.marks, true);
+    const RegionCount rc = count_local_region(mesh, targets, s.seeds, s.region, s.marks);
     if (!(rc.n0 - rc.n > opt.add_threshold)) continue;  // eq. (12), dN = 3
     // New nodes at the surface points closest to the edge midpoints (A.1.2).
     std::array<Vec3, 3> p;
@@ -240,8 +239,8 @@ long subtract_nodes(SurfaceMesh& mesh, const FrozenSurface& /*frozen*/, NodeStat
     }
     mesh.one_ring(v, s.ring);
     s.seeds = s.ring;
-    region_of(mesh, s);  // the polygon and its first and second neighbours (A.1.2)
-    const RegionCount rc = count_region(mesh, targets, s.region, s.marks, true);
+    // The polygon and its first and second neighbours (A.1.2).
+    const RegionCount rc = count_local_region(mesh, targets, s.seeds, s.region, s.marks);
     if (!(rc.n - rc.n0 > opt.sub_threshold)) continue;  // eq. (12), dN = 1
     if (!best_fill(mesh, v, state.normal[v], s.ring, fill, opt.reconnect.min_valence) ||
         !mesh.remove_vertex(v, fill)) {

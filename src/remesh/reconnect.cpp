@@ -156,6 +156,20 @@ ReconnectResult reconnect_active(SurfaceMesh& mesh, const NodeState& state, Acti
   std::vector<index_t> nodes, hs;
   WorkSet& next = act.sweep;
   act.flip.take(mesh, nodes);
+  // A halfedge is listed as a spoke of one node and as a link edge of
+  // another, and again in later sweeps: its test (should_flip) reads only
+  // the positions, valences, rings and samples of its quad's four nodes, and
+  // within this call only flips change those. So a test is repeated only
+  // where a flip has changed one of the four since it was made.
+  FlipClock& clock = act.clock;
+  clock.tested.resize(static_cast<std::size_t>(3 * mesh.face_slots()), 0);
+  clock.changed.resize(static_cast<std::size_t>(mesh.vertex_slots()), 0);
+  if (clock.now > 0xF0000000u) {  // before it wraps: every stamp in the past
+    std::fill(clock.tested.begin(), clock.tested.end(), 0);
+    std::fill(clock.changed.begin(), clock.changed.end(), 0);
+    clock.now = 0;
+  }
+  const std::uint32_t start = ++clock.now;  // stamps of earlier calls are older
   while (!nodes.empty() && r.sweeps < opt.max_sweeps) {
     ++r.sweeps;
     hs.clear();
@@ -169,12 +183,19 @@ ReconnectResult reconnect_active(SurfaceMesh& mesh, const NodeState& state, Acti
       // As in reconnect_local: a flip earlier in the sweep may have deleted
       // h's face (skipped) or reused its slot (just another edge tested).
       if (mesh.face_deleted(SurfaceMesh::face_of(h))) continue;
-      if (!should_flip(mesh, state, h, opt)) continue;
       const index_t q[4] = {mesh.from(h), mesh.to(h), mesh.to(SurfaceMesh::next(h)),
                             mesh.to(SurfaceMesh::next(mesh.opposite(h)))};
+      const std::uint32_t last = clock.tested[h];
+      if (last >= start && clock.changed[q[0]] <= last && clock.changed[q[1]] <= last &&
+          clock.changed[q[2]] <= last && clock.changed[q[3]] <= last)
+        continue;  // tested since its quad last changed
+      clock.tested[h] = clock.now;
+      if (!should_flip(mesh, state, h, opt)) continue;
       if (!mesh.flip(h)) continue;
       ++flips;
+      ++clock.now;
       for (const index_t v : q) {
+        clock.changed[v] = clock.now;
         next.add(v);
         act.retarget.add(v);
         act.relax.add(v);

@@ -152,6 +152,32 @@ std::size_t sync_targets(const SurfaceMesh& mesh, const std::vector<double>& rho
   return refreshed;
 }
 
+namespace {
+
+// Node v of a region (marked in `marks`) into its count: the fraction of
+// its triangles inside (those whose other two corners are marked), and
+// those triangles' areas, each once (face marks).
+void count_node(const SurfaceMesh& mesh, const Targets& t, index_t v, Marks& marks,
+                RegionCount& r) {
+  int inside = 0, nc = 0;
+  mesh.for_each_outgoing(v, [&](index_t h) {
+    ++nc;
+    const index_t f = SurfaceMesh::face_of(h);
+    // (v itself is in the region: the other two corners decide.)
+    if (marks.vertex(mesh.to(h)) && marks.vertex(mesh.to(SurfaceMesh::next(h)))) {
+      ++inside;
+      if (!marks.face(f)) {  // each region triangle once
+        marks.mark_face(f);
+        r.area += mesh.face_area(f);
+        r.S0 += t.A0[f];  // eq. (A.7)
+      }
+    }
+  });
+  r.n += static_cast<double>(inside) / nc;
+}
+
+}  // namespace
+
 RegionCount count_region(const SurfaceMesh& mesh, const Targets& t,
                          const std::vector<index_t>& verts, Marks& marks, bool marked) {
   if (!marked) {
@@ -159,23 +185,47 @@ RegionCount count_region(const SurfaceMesh& mesh, const Targets& t,
     for (index_t v : verts) marks.mark_vertex(v);
   }
   RegionCount r;
-  for (index_t v : verts) {
-    int inside = 0, nc = 0;
-    mesh.for_each_outgoing(v, [&](index_t h) {
-      ++nc;
-      const index_t f = SurfaceMesh::face_of(h);
-      // (v itself is in the region: the other two corners decide.)
-      if (marks.vertex(mesh.to(h)) && marks.vertex(mesh.to(SurfaceMesh::next(h)))) {
-        ++inside;
-        if (!marks.face(f)) {  // each region triangle once
+  for (index_t v : verts) count_node(mesh, t, v, marks, r);
+  r.n0 = r.S0 > 0 ? r.n * r.area / r.S0 : 0.0;  // eq. (A.6)
+  return r;
+}
+
+RegionCount count_local_region(const SurfaceMesh& mesh, const Targets& t,
+                               const std::vector<index_t>& seeds, std::vector<index_t>& region,
+                               Marks& marks) {
+  marks.begin(mesh.vertex_slots(), mesh.face_slots());
+  region.clear();
+  for (index_t v : seeds)
+    if (!marks.vertex(v)) {
+      marks.mark_vertex(v);
+      region.push_back(v);
+    }
+  RegionCount r;
+  // Rings 0 and 1: collected, and every triangle of theirs counted (each
+  // such node counts as inside / nc = 1 exactly).
+  std::size_t first = 0;
+  for (int ring = 0; ring < 2; ++ring) {
+    const std::size_t last = region.size();
+    for (std::size_t i = first; i < last; ++i) {
+      mesh.for_each_outgoing(region[i], [&](index_t h) {
+        const index_t w = mesh.to(h);
+        if (!marks.vertex(w)) {
+          marks.mark_vertex(w);
+          region.push_back(w);
+        }
+        const index_t f = SurfaceMesh::face_of(h);
+        if (!marks.face(f)) {
           marks.mark_face(f);
           r.area += mesh.face_area(f);
-          r.S0 += t.A0[f];  // eq. (A.7)
+          r.S0 += t.A0[f];
         }
-      }
-    });
-    r.n += static_cast<double>(inside) / nc;
+      });
+      r.n += 1.0;
+    }
+    first = last;
   }
+  // Ring 2, the border: as count_region.
+  for (std::size_t i = first; i < region.size(); ++i) count_node(mesh, t, region[i], marks, r);
   r.n0 = r.S0 > 0 ? r.n * r.area / r.S0 : 0.0;  // eq. (A.6)
   return r;
 }

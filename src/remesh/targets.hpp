@@ -74,4 +74,13 @@ struct RegionCount {
 RegionCount count_region(const SurfaceMesh& mesh, const Targets& t,
                          const std::vector<index_t>& verts, Marks& marks, bool marked = false);
 
+/// The region S_loc of the seeds (they and their first and second rings,
+/// A.1.2) into `region` (as collect_rings(seeds, 2) lists it), and its
+/// count: the same sums in the same order as count_region(region, marked),
+/// in one sweep. The seeds and their first ring have all their neighbours
+/// in the region, so all their triangles are its without a test.
+RegionCount count_local_region(const SurfaceMesh& mesh, const Targets& t,
+                               const std::vector<index_t>& seeds, std::vector<index_t>& region,
+                               Marks& marks);
+
 }  // namespace asmesh
