@@ -80,11 +80,18 @@ void check_quality(const char* scenario, const soak::Sample& s, const Quality& b
 // 1) and 5.917e-3 in |aspect - 1| (k = 2). The test checks the drift at its
 // last period end (k = 2) against k times those rates (rounded outward in
 // the last printed digit). (The one-ring fits before gave 1.300e-3, 4.59e-3
-// and 4.60e-3 over three realizations.)
+// and 4.60e-3 over three realizations.) The relaxation's cheaper steps of
+// 2026-12-23 (session 10, commit 1fb25c5: projections to 1e-7, lagged
+// targets; the same runs on ca7779f, with and without -march=native) gave
+// 1.019e-3 / 1.064e-3 in |V/V0 - 1| (k = 40), 3.82e-3 / 2.87e-3 in the
+// sphere error (k = 1) and 3.77e-3 / 2.51e-3 in |aspect - 1| (k = 3); over
+// every probe std l/l0 <= 0.1299, l/l0 0.6501..1.4810, min angle >= 29.52
+// deg, valence 5..8, 165..403 nodes. The sphere rate is the fastest of all
+// runs: its bound is that one's.
 constexpr long kCycleSteps = 2 * soak::kCycleStepsPerPeriod;
 constexpr Quality kCycleQuality{0.15, 0.5, 2.0, 20.0, 5, 9, 424};  // 404 nodes in the runs
 constexpr double kCycleVolumePerPeriod = 1.214e-3;
-constexpr double kCycleSpherePerPeriod = 3.15e-3;
+constexpr double kCycleSpherePerPeriod = 3.83e-3;
 constexpr double kCycleAspectPerPeriod = 5.92e-3;
 
 bool run_cycle() {
@@ -129,7 +136,9 @@ bool run_cycle() {
 // quadric fits (`fixed 1000 100`, with and without -march=native,
 // 2026-12-18) the first call already reaches the fixed point (403 / 409
 // nodes, min angle 34.80 / 35.33 deg, l/l0 0.6910..1.3660 / 0.7180..1.3632,
-// V unchanged to the digits printed). The test demands a fixed point from
+// V unchanged to the digits printed); on ca7779f (2026-12-23) the fixed
+// point from the first call too (405 / 403 nodes, min angle 32.72 / 34.85,
+// |V/V0 - 1| 0 / 1.204e-5). The test demands a fixed point from
 // call 5 to 200, the quality specification, and that volume bound.
 constexpr long kFixedRepeats = 200;
 constexpr Quality kFixedQuality{0.15, 0.5, 2.0, 20.0, 5, 9, 431};  // 410 nodes in the runs
@@ -193,7 +202,9 @@ bool run_fixed() {
 // one ring); every restructuring converged. The worst values come from the
 // transient (t < 8), which the short run covers in part; the steady state
 // after t = 16 stays inside them. The volume bound: that value rounded
-// outward.
+// outward. (On ca7779f, 2026-12-23, `drop 2000 25` with and without
+// -march=native: std l/l0 <= 0.1021, l/l0 0.6791..1.3616, min angle >=
+// 30.69, valence 5..8, 366..572 nodes, |V/V0 - 1| <= 3.204e-3.)
 constexpr long kDropSteps = 300;
 constexpr Quality kDropQuality{0.15, 0.5, 2.0, 20.0, 5, 9, 613};  // 584 nodes in the runs
 constexpr double kDropVolume = 3.275e-3;
