@@ -97,20 +97,13 @@ void cholesky_solve(const double (*L)[kMaxK], const double* rhs, double* y) {
   }
 }
 
-// Solves the K x K symmetric system M y = rhs (row-major, kMaxK columns,
-// the lower triangle read; M is overwritten) after equilibration to a unit
-// diagonal, by Cholesky by hand (a fixed-size Eigen LDLT of 9 or more trips
-// GCC 12's maybe-uninitialized). pivot_ratio: smallest over largest
-// Cholesky pivot of the equilibrated matrix, about its reciprocal condition
-// number. False on a non-positive diagonal or pivot, or a non-finite y.
+// y = M^-1 rhs from the factor of equilibrated_cholesky and its
+// equilibration sc; false if y is not finite.
 template <int K>
-bool solve_spd(double (*M)[kMaxK], const double* rhs, double* y, double& pivot_ratio) {
-  double sc[kMaxK], b[kMaxK], pmin = 0, pmax = 0;
-  pivot_ratio = 0;
-  if (!equilibrated_cholesky<K>(M, sc, pmin, pmax)) return false;
-  pivot_ratio = pmin / pmax;
+bool equilibrated_solve(const double (*L)[kMaxK], const double* sc, const double* rhs, double* y) {
+  double b[kMaxK];
   for (int i = 0; i < K; ++i) b[i] = rhs[i] * sc[i];
-  cholesky_solve<K>(M, b, y);
+  cholesky_solve<K>(L, b, y);
   bool finite = true;
   for (int i = 0; i < K; ++i) {
     y[i] *= sc[i];
@@ -119,14 +112,29 @@ bool solve_spd(double (*M)[kMaxK], const double* rhs, double* y, double& pivot_r
   return finite;
 }
 
+// Solves the K x K symmetric system M y = rhs (row-major, kMaxK columns,
+// the lower triangle read; M is overwritten) after equilibration to a unit
+// diagonal, by Cholesky by hand (a fixed-size Eigen LDLT of 9 or more trips
+// GCC 12's maybe-uninitialized). pivot_ratio: smallest over largest
+// Cholesky pivot of the equilibrated matrix, about its reciprocal condition
+// number. False on a non-positive diagonal or pivot, or a non-finite y.
+template <int K>
+bool solve_spd(double (*M)[kMaxK], const double* rhs, double* y, double& pivot_ratio) {
+  double sc[kMaxK], pmin = 0, pmax = 0;
+  pivot_ratio = 0;
+  if (!equilibrated_cholesky<K>(M, sc, pmin, pmax)) return false;
+  pivot_ratio = pmin / pmax;
+  return equilibrated_solve<K>(M, sc, rhs, y);
+}
+
 // As solve_spd, with the 1-norm reciprocal condition number of the
 // equilibrated matrix, 1 / (|A|_1 |A^-1|_1), computed exactly from the
-// inverse's columns (Eigen's LDLT::rcond() estimates the same quantity; for
-// K <= 6 the K extra solves cost less than its estimator). rcond = 0 where
-// the factorisation fails.
+// inverse L^-T L^-1 (Eigen's LDLT::rcond() estimates the same quantity; for
+// K = 5 the inverse costs less than its estimator). rcond = 0 where the
+// factorisation fails.
 template <int K>
 bool solve_spd_rcond(double (*M)[kMaxK], const double* rhs, double* y, double& rcond) {
-  double sc[kMaxK], b[kMaxK], pmin = 0, pmax = 0;
+  double sc[kMaxK], pmin = 0, pmax = 0;
   rcond = 0;
   // The equilibrated matrix's 1-norm (symmetric: from the lower triangle).
   double col[kMaxK] = {};
@@ -164,14 +172,7 @@ bool solve_spd_rcond(double (*M)[kMaxK], const double* rhs, double* y, double& r
   }
   rcond = norm > 0 && inv_norm > 0 ? 1 / (norm * inv_norm) : 0.0;
   if (!std::isfinite(rcond)) rcond = 0;
-  for (int i = 0; i < K; ++i) b[i] = rhs[i] * sc[i];
-  cholesky_solve<K>(M, b, y);
-  bool finite = true;
-  for (int i = 0; i < K; ++i) {
-    y[i] *= sc[i];
-    finite = finite && std::isfinite(y[i]);
-  }
-  return finite;
+  return equilibrated_solve<K>(M, sc, rhs, y);
 }
 
 }  // namespace
