@@ -162,7 +162,7 @@ ReconnectResult reconnect_active(SurfaceMesh& mesh, const NodeState& state, Acti
   // within this call only flips change those. So a test is repeated only
   // where a flip has changed one of the four since it was made.
   FlipClock& clock = act.clock;
-  clock.tested.resize(static_cast<std::size_t>(3 * mesh.face_slots()), 0);
+  clock.tested.resize(3 * static_cast<std::size_t>(mesh.face_slots()), 0);
   clock.changed.resize(static_cast<std::size_t>(mesh.vertex_slots()), 0);
   if (clock.now > 0xF0000000u) {  // before it wraps: every stamp in the past
     std::fill(clock.tested.begin(), clock.tested.end(), 0);
