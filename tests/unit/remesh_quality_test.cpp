@@ -101,8 +101,10 @@ TEST(RemeshHistory, Level3AndLevel4Agree) {
 // half, std l/l0 within 0.02, holds in the Release build since the valence
 // band of the reconnection: 0.095 / 0.085, where (A.1) alone gave 0.120 /
 // 0.098. The sanitizers' build, another round-off realization, ends the
-// refinement from level 2 with more Nc 5-7 pairs: 0.104 / 0.083. Not
-// asserted here; docs/remesher.md, "Valence band".)
+// refinement from level 2 with more Nc 5-7 pairs: 0.104 / 0.083. Since
+// session 10: Release 0.0916 / 0.0925, sanitizers 0.0919 / 0.0838, a build
+// without -march=native 0.1046 / 0.0834 (0.021). Not asserted here;
+// docs/remesher.md, "Valence band".)
 TEST(RemeshHistory, Level2AndLevel4Agree) {
   SurfaceMesh a = make_sphere(2, 1.0, Vec3::Zero());
   SurfaceMesh b = make_sphere(4, 1.0, Vec3::Zero());
