@@ -47,8 +47,11 @@ Vec3 node_velocity(const SurfaceMesh& mesh, const NodeState& state, const Target
   int nc = 0;
   constexpr int kKept = 16;  // edge lengths kept for the second loop
   double lengths[kKept];
+  bool by_kept = false;
   mesh.for_each_outgoing(v, [&](index_t h) {
-    const double l = (mesh.position(mesh.to(h)) - x).norm();
+    const index_t w = mesh.to(h);
+    by_kept = by_kept || state.is_pinned(w);
+    const double l = (mesh.position(w) - x).norm();
     if (nc < kKept) lengths[nc] = l;
     lsum += l;
     lmin = std::min(lmin, l);
@@ -56,19 +59,17 @@ Vec3 node_velocity(const SurfaceMesh& mesh, const NodeState& state, const Target
   });
   const double cap = kCompressionCap * lsum / nc;
   Vec3 f = Vec3::Zero();
-  double stiff = 0;  // half the trace of the tangent stiffness of the springs
-  bool by_kept = false;
+  double stiff = 0;  // half the trace of the tangent stiffness (used next to kept nodes only)
   int k = 0;
   mesh.for_each_outgoing(v, [&](index_t h) {
     const index_t w = mesh.to(h);
-    by_kept = by_kept || state.is_pinned(w);
     const Vec3 e = mesh.position(w) - x;
     const double l = k < kKept ? lengths[k] : e.norm();
     ++k;
     const double l0 = std::min(t.edge(v, w), cap);
     if (l > 0 && l0 > 0) {
       f += e * ((l - l0) / (l0 * l));  // e_hat * gamma / l0, eq. (9)
-      stiff += 0.5 / l0 + 0.5 * std::max(0.0, l - l0) / (l0 * l);
+      if (by_kept) stiff += 0.5 / l0 + 0.5 * std::max(0.0, l - l0) / (l0 * l);
     }
   });
   if (scale) {
