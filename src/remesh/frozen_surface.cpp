@@ -28,7 +28,7 @@ constexpr double kNearPlane = 0.05;
 // default 1e-12 nearly every projection took two Newton iterations, the
 // second confirming the first to rounding; with 1e-7 seven in ten take one
 // (mean 2.00 -> 1.30 in a 1e4 refinement of the sphere; docs/remesher.md,
-// "Speed").
+// "Session 10").
 ProjectOptions corner_projection() {
   ProjectOptions o;
   o.tol = 1e-7;

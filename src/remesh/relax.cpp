@@ -198,11 +198,12 @@ RelaxResult relax_active(SurfaceMesh& mesh, const FrozenSurface& frozen, NodeSta
   RelaxResult r;
   std::vector<std::uint32_t>& stamp = s.eval_stamp;
   ParallelErrors errors;  // no exception may leave a region (core/parallel.hpp)
-  // The targets (A.2-A.5) follow the nodes' rho0 samples once per call and
-  // whenever the step would end the call, not after every step: within a
-  // call's few steps a node moves by a fraction of an edge and its rho0 by
-  // a fraction of that over L (docs/remesher.md, "Speed"). Convergence is
-  // declared only on targets synced to the positions it is declared at.
+  // The targets (A.2-A.5) follow the nodes' rho0 samples at the start of
+  // the call and before convergence is declared, not after every step:
+  // within a call's few steps a node moves by a fraction of an edge and its
+  // rho0 by a fraction of that over L (docs/remesher.md, "Session 10").
+  // Convergence is declared only on targets synced to the positions it is
+  // declared at.
   bool synced = false;
   for (;;) {
     const std::size_t slots = static_cast<std::size_t>(mesh.vertex_slots());
