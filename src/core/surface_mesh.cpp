@@ -155,8 +155,9 @@ void SurfaceMesh::build_connectivity() {
   free_faces_.clear();
   recompute_surfaces();
 
+  const std::vector<double> vols = volumes();
   for (index_t s = 0; s < surface_count_; ++s) {
-    const double vol = volume(s);
+    const double vol = vols[static_cast<std::size_t>(s)];
     const index_t first =
         static_cast<index_t>(std::find(surface_.begin(), surface_.end(), s) - surface_.begin());
     if (!(vol > 0.0))
@@ -221,8 +222,9 @@ void SurfaceMesh::set_positions_checked(const double* xyz) {
              " degenerate (zero area; vertices ", corner_[3 * f], ", ", corner_[3 * f + 1], ", ",
              corner_[3 * f + 2], ")");
     }
+    const std::vector<double> vols = volumes();
     for (index_t s = 0; s < surface_count_; ++s) {
-      const double vol = volume(s);
+      const double vol = vols[static_cast<std::size_t>(s)];
       if (!(vol > 0.0))
         fail(ASM_E_INVALID_MESH, "the new positions turn surface ", s, " inside out (volume ", vol,
              ")");
@@ -273,6 +275,18 @@ double SurfaceMesh::volume(index_t surface) const {
       v += p0.dot(pos_[corner_[3 * f + 1]].cross(pos_[corner_[3 * f + 2]]));
     }
   return v / 6.0;
+}
+
+std::vector<double> SurfaceMesh::volumes() const {
+  std::vector<double> v(static_cast<std::size_t>(surface_count_), 0.0);
+  for (index_t f = 0; f < face_slots(); ++f)
+    if (!face_deleted(f)) {
+      const Vec3& p0 = pos_[corner_[3 * f]];
+      v[static_cast<std::size_t>(surface_[corner_[3 * f]])] +=
+          p0.dot(pos_[corner_[3 * f + 1]].cross(pos_[corner_[3 * f + 2]]));
+    }
+  for (double& x : v) x /= 6.0;
+  return v;
 }
 
 Vec3 SurfaceMesh::centroid(index_t surface) const {

@@ -114,6 +114,9 @@ class SurfaceMesh {
   /// Area, volume, centroid of one surface (or all, surface < 0).
   double area(index_t surface) const;
   double volume(index_t surface) const;
+  /// volume(s) of every surface s, indexed by surface id, in one sweep
+  /// (each the same sum as volume(s)).
+  std::vector<double> volumes() const;
   Vec3 centroid(index_t surface) const;
 
   // ---- surfaces -----------------------------------------------------------

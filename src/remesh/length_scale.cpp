@@ -59,8 +59,10 @@ LengthScale compute_length_scale(const FrozenSurface& frozen, const LengthScaleO
 
   // L0: the volume-equivalent radius (3V / 4 pi)^(1/3) of each surface (Sec. 3).
   std::vector<double> L0(static_cast<std::size_t>(ns), opt.L0);
-  if (!(opt.L0 > 0))
-    for (index_t s = 0; s < ns; ++s) L0[s] = std::cbrt(3.0 * mesh.volume(s) / (4.0 * M_PI));
+  if (!(opt.L0 > 0)) {
+    const std::vector<double> vol = mesh.volumes();
+    for (index_t s = 0; s < ns; ++s) L0[s] = std::cbrt(3.0 * vol[s] / (4.0 * M_PI));
+  }
 
   LengthScale out;
   out.L.assign(n, inf);

@@ -5,7 +5,6 @@
 #include <cstdint>
 #include <numeric>
 
-
 namespace asmesh {
 
 namespace {
@@ -30,8 +29,8 @@ bool acceptable(const SurfaceMesh& m) {
     if (!m.position(v).allFinite()) return false;
   for (index_t f = 0; f < m.face_slots(); ++f)
     if (m.face_degenerate(f)) return false;
-  for (index_t s = 0; s < m.surface_count(); ++s)
-    if (!(m.volume(s) > 0.0)) return false;
+  for (const double vol : m.volumes())
+    if (!(vol > 0.0)) return false;
   return true;
 }
 

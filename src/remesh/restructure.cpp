@@ -154,20 +154,9 @@ std::string output_problem(const SurfaceMesh& work, const FrozenSurface& frozen,
        << fold_node << ")";
     return os.str();
   }
-  // Volumes per surface in one sweep each (SurfaceMesh::volume(s) is a sweep
-  // per surface); a surface of the output is compared with the frozen
-  // surface its first node lies on.
-  auto volumes = [](const SurfaceMesh& m) {
-    std::vector<double> vol(static_cast<std::size_t>(m.surface_count()), 0.0);
-    for (index_t f = 0; f < m.face_slots(); ++f) {
-      if (m.face_deleted(f)) continue;
-      const Vec3& p0 = m.position(m.corner(f, 0));
-      vol[static_cast<std::size_t>(m.surface_of(m.corner(f, 0)))] +=
-          p0.dot(m.position(m.corner(f, 1)).cross(m.position(m.corner(f, 2)))) / 6.0;
-    }
-    return vol;
-  };
-  const std::vector<double> vout = volumes(work), vfrozen = volumes(in);
+  // A surface of the output is compared with the frozen surface its first
+  // node lies on.
+  const std::vector<double> vout = work.volumes(), vfrozen = in.volumes();
   std::vector<index_t> origin(vout.size(), kInvalid);
   for (index_t v = 0; v < work.vertex_slots(); ++v) {
     if (work.vertex_deleted(v)) continue;
@@ -373,7 +362,6 @@ RestructureReport restructure(SurfaceMesh& mesh, const Params& params,
   }
 
   TopologyOptions topo = tuning.topology;
-  topo.reconnect.valence_band = valence_band;  // (the key decides, not the tuning)
   topo.local.step = step;
   topo.local.epsilon = eps;
   // Additions stop at MAX_VERTICES and at a runaway bound: N ~ integral of
@@ -386,7 +374,7 @@ RestructureReport restructure(SurfaceMesh& mesh, const Params& params,
       std::min<double>(std::min<std::int64_t>(max_vertices, 2000000000),
                        std::max<double>(runaway, static_cast<double>(work.vertex_count()))));
   ReconnectOptions rec = tuning.reconnect;
-  rec.valence_band = valence_band;
+  rec.valence_band = valence_band;  // (the key decides, not the tuning; topo.reconnect = rec below)
   OperationScratch scratch;
 
   // One pass: relaxation (eq. 9, 11) with a reconnection sweep (A.1) every

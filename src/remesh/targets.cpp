@@ -178,18 +178,6 @@ void count_node(const SurfaceMesh& mesh, const Targets& t, index_t v, Marks& mar
 
 }  // namespace
 
-RegionCount count_region(const SurfaceMesh& mesh, const Targets& t,
-                         const std::vector<index_t>& verts, Marks& marks, bool marked) {
-  if (!marked) {
-    marks.begin(mesh.vertex_slots(), mesh.face_slots());
-    for (index_t v : verts) marks.mark_vertex(v);
-  }
-  RegionCount r;
-  for (index_t v : verts) count_node(mesh, t, v, marks, r);
-  r.n0 = r.S0 > 0 ? r.n * r.area / r.S0 : 0.0;  // eq. (A.6)
-  return r;
-}
-
 RegionCount count_local_region(const SurfaceMesh& mesh, const Targets& t,
                                const std::vector<index_t>& seeds, std::vector<index_t>& region,
                                Marks& marks) {
@@ -224,7 +212,7 @@ RegionCount count_local_region(const SurfaceMesh& mesh, const Targets& t,
     }
     first = last;
   }
-  // Ring 2, the border: as count_region.
+  // Ring 2, the border: its triangles tested.
   for (std::size_t i = first; i < region.size(); ++i) count_node(mesh, t, region[i], marks, r);
   r.n0 = r.S0 > 0 ? r.n * r.area / r.S0 : 0.0;  // eq. (A.6)
   return r;

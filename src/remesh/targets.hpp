@@ -68,17 +68,12 @@ struct RegionCount {
   double S0 = 0;    ///< eq. (A.7): sum of their optimal areas
 };
 
-/// The region's triangles are those with all three vertices in `verts`.
-/// `marked`: `verts` are exactly the vertices marked by `marks`' current
-/// stamp, and no face is (collect_rings() just filled them).
-RegionCount count_region(const SurfaceMesh& mesh, const Targets& t,
-                         const std::vector<index_t>& verts, Marks& marks, bool marked = false);
-
 /// The region S_loc of the seeds (they and their first and second rings,
-/// A.1.2) into `region` (as collect_rings(seeds, 2) lists it), and its
-/// count: the same sums in the same order as count_region(region, marked),
-/// in one sweep. The seeds and their first ring have all their neighbours
-/// in the region, so all their triangles are its without a test.
+/// A.1.2) into `region` (as collect_rings(seeds, 2) lists it), and its count
+/// (A.6, A.7): its triangles are those with all three corners in it, a node
+/// counts by the fraction of its triangles inside. One sweep: the seeds and
+/// their first ring have all their neighbours in the region, so all their
+/// triangles are its without a test.
 RegionCount count_local_region(const SurfaceMesh& mesh, const Targets& t,
                                const std::vector<index_t>& seeds, std::vector<index_t>& region,
                                Marks& marks);
